@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.20)
+project(vpmhd VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(VPMHD_NATIVE "Compile with -march=native" OFF)
+option(VPMHD_TSAN "Build with ThreadSanitizer" OFF)
+option(VPMHD_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+find_package(TBB REQUIRED)
+find_package(yaml-cpp REQUIRED)
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(MPI COMPONENTS C)
+
+add_compile_options(-Wall -Wextra)
+if(VPMHD_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(VPMHD_TSAN)
+  add_compile_options(-fsanitize=thread -g)
+  add_link_options(-fsanitize=thread)
+endif()
+
+# Provenance recorded in snapshots and the timesteps log.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE VPMHD_GIT_REVISION
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT VPMHD_GIT_REVISION)
+  set(VPMHD_GIT_REVISION "unknown")
+endif()
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+set(VPMHD_COMPILER "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+set(VPMHD_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
+if(VPMHD_NATIVE)
+  string(APPEND VPMHD_FLAGS " -march=native")
+endif()
+configure_file(src/core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/build_info.hpp @ONLY)
+
+file(GLOB_RECURSE VPMHD_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/tasks/*.cpp)
+list(FILTER VPMHD_SOURCES EXCLUDE REGEX ".*/src/app/main\\.cpp$")
+
+add_library(vpmhd_core STATIC ${VPMHD_SOURCES})
+target_include_directories(vpmhd_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}
+  ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(vpmhd_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(vpmhd_core PUBLIC TBB::tbb yaml-cpp ${HDF5_C_LIBRARIES})
+if(MPI_C_FOUND)
+  target_link_libraries(vpmhd_core PUBLIC MPI::MPI_C)
+endif()
+
+add_executable(vpmhd src/app/main.cpp)
+target_link_libraries(vpmhd PRIVATE vpmhd_core)
+
+if(VPMHD_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 REQUIRED)
+  include(ParseAndAddCatchTests)
+  file(GLOB VPMHD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  add_executable(vpmhd_tests ${VPMHD_TEST_SOURCES})
+  target_link_libraries(vpmhd_tests PRIVATE vpmhd_core Catch2::Catch2)
+  target_include_directories(vpmhd_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_compile_definitions(vpmhd_tests PRIVATE
+    VPMHD_BINARY="$<TARGET_FILE:vpmhd>" VPMHD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(vpmhd_tests vpmhd)
+  set(PARSE_CATCH_TESTS_ADD_TARGET_IN_TEST_NAME OFF)
+  ParseAndAddCatchTests(vpmhd_tests)
+endif()

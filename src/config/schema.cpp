@@ -1,0 +1,122 @@
+// The table of every run-time parameter. To add a key, append a row: rows of one section need
+// not be adjacent (to_yaml() groups them), and the default is YAML text, as a user would write it.
+#include "config/params.hpp"
+
+namespace vpmhd::config {
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+ParamSpec real(std::string key, std::string def, double min, double max, std::string doc) {
+  return {std::move(key), Type::Double, std::move(def), std::move(doc), {}, min, max};
+}
+ParamSpec integer(std::string key, std::string def, double min, double max, std::string doc) {
+  return {std::move(key), Type::Int, std::move(def), std::move(doc), {}, min, max};
+}
+ParamSpec flag(std::string key, std::string def, std::string doc) {
+  return {std::move(key), Type::Bool, std::move(def), std::move(doc), {}, -inf, inf};
+}
+ParamSpec text(std::string key, std::string def, std::string doc, std::vector<std::string> allowed = {}) {
+  return {std::move(key), Type::String, std::move(def), std::move(doc), std::move(allowed), -inf, inf};
+}
+ParamSpec reals(std::string key, std::string def, double min, double max, std::string doc) {
+  return {std::move(key), Type::DoubleList, std::move(def), std::move(doc), {}, min, max};
+}
+ParamSpec integers(std::string key, std::string def, double min, double max, std::string doc) {
+  return {std::move(key), Type::IntList, std::move(def), std::move(doc), {}, min, max};
+}
+
+std::vector<ParamSpec> build() {
+  return {
+      // Scene
+      text("Scene.name", "\"\"", "built-in scene to run, or ic_file to read initial conditions",
+           {"sod_1d", "gresho_2d", "brio_wu", "brio_wu_1d", "orszag_tang_2d", "orszag_tang_3d",
+            "field_loop_2d", "sedov_2d", "mhd_blast_2d", "mri_2d", "uniform", "ic_file"}),
+      integer("Scene.resolution", "64", 2, 1e5,
+              "particles per unit length along x in the densest initial state (or of the uniform lattice)"),
+      text("Scene.ic_file", "\"\"", "path of an HDF5 IC file, used when Scene.name is ic_file"),
+      real("Scene.B0", "1.0", 0, 1e6, "magnetic field strength of the scene (its meaning is scene-specific)"),
+      real("Scene.eps_p", "0.2", 0, 1, "perturbation amplitude of the scene (its meaning is scene-specific)"),
+      real("Scene.perturbation", "0.0", 0, 1, "relative lattice/velocity perturbation used by test scenes"),
+      integer("Scene.seed", "42", 0, 2147483647, "random seed of perturbations and random lattices"),
+      text("Scene.lattice", "square", "initial particle lattice", {"square", "random"}),
+      integer("Scene.dimension", "0", 0, 3, "0 = the scene's native dimension"),
+
+      // Hydro
+      text("Hydro.scheme", "mfm", "meshless finite mass or finite volume", {"mfm", "mfv"}),
+      real("Hydro.gamma", "1.6666666666666667", 1.0001, 10, "adiabatic index"),
+      real("Hydro.slope_limiter_beta", "1.0", 0, 2, "gradient slope-limiter parameter beta"),
+      flag("Hydro.pairwise_limiter", "true", "apply the pairwise limiter to reconstructed face states"),
+      flag("Hydro.riemann_first_order_retry", "true",
+           "retry a failed Riemann solve with first-order (unreconstructed) states"),
+      real("Hydro.u_floor", "1e-12", 0, 1e10, "floor on the specific internal energy"),
+
+      // MHD
+      text("MHD.scheme", "none", "magnetic field treatment", {"none", "direct", "cg", "vp", "ep"}),
+      flag("MHD.powell", "true", "Powell 8-wave source terms"),
+      flag("MHD.dedner", "true", "Dedner divergence cleaning"),
+      real("MHD.dedner_ch_factor", "0.5", 0, 10, "c_h = factor * max signal speed"),
+      real("MHD.dedner_cr", "0.03", 0, 10, "damping: tau = L/(c_r c_h)"),
+      text("MHD.dedner_tau_mode", "paper", "definition of the Dedner damping time", {"paper", "gizmo"}),
+      integer("MHD.cg_iterations", "3", 0, 100, "constrained-gradient iterations per step"),
+      real("MHD.cg_tolerance", "1e-3", 0, 1, "constrained-gradient convergence tolerance"),
+      flag("MHD.vp_smoothing", "true", "smooth the vector potential before taking its curl"),
+      reals("MHD.B0", "[]", -inf, inf,
+            "mean field kept apart from A' for vp in periodic boxes; [] = scene default"),
+
+      // Kernel
+      text("Kernel.type", "cubic_spline", "smoothing kernel", {"cubic_spline", "wendland_c2", "wendland_c4"}),
+      real("Kernel.neighbours", "0", 0, 1000, "effective neighbour number; 0 = dimension default 4.5/20/32"),
+      real("Kernel.h_tolerance", "1e-4", 1e-12, 0.1, "relative tolerance of the smoothing-length iteration"),
+      integer("Kernel.h_max_iterations", "50", 1, 1000, "maximum smoothing-length iterations"),
+      real("Kernel.condition_number_max", "1000", 1, 1e12,
+           "largest accepted condition number of the gradient matrix"),
+
+      // TimeIntegration
+      real("TimeIntegration.time_end", "0.2", 0, 1e30, "end time of the run"),
+      real("TimeIntegration.cfl", "0.3", 1e-6, 1, "Courant factor"),
+      integer("TimeIntegration.max_steps", "0", 0, 1e12, "0 = unlimited"),
+      flag("TimeIntegration.global_step", "true", "one time step for all particles"),
+      integer("TimeIntegration.max_bin_levels", "10", 0, 50, "number of time-bin levels below the largest step"),
+      real("TimeIntegration.dt_min", "1e-12", 0, 1e30, "smallest allowed time step"),
+      real("TimeIntegration.dt_max", "1e30", 0, 1e30, "largest allowed time step"),
+
+      // Snapshots
+      text("Snapshots.directory", "output", "output directory"),
+      text("Snapshots.basename", "snapshot", "snapshot file name prefix"),
+      reals("Snapshots.times", "[]", 0, inf, "output times, e.g. [0.1, 0.2]"),
+      flag("Snapshots.write_initial", "true", "write a snapshot of the initial state"),
+      flag("Snapshots.write_final", "true", "write a snapshot at the end of the run"),
+
+      // Statistics
+      flag("Statistics.enabled", "true", "write statistics.csv"),
+      integer("Statistics.every", "1", 1, 1e9, "steps between statistics rows"),
+      flag("Statistics.progress", "true", "per-step progress lines on stdout"),
+
+      // Restarts
+      flag("Restarts.enabled", "false", "write restart checkpoints"),
+      integer("Restarts.every_steps", "0", 0, 1e12, "steps between checkpoints"),
+
+      // Runtime
+      integer("Runtime.threads", "0", 0, 4096, "0 = all cores"),
+      integer("Runtime.cell_split_size", "32", 1, 1e6, "max particles in a tree leaf"),
+      integer("Runtime.task_size", "256", 1, 1e7, "target particles per top-level cell"),
+      flag("Runtime.serial", "false", "run tasks one after another in a fixed order, for debugging"),
+      flag("Runtime.verbose", "false", "extra diagnostic output"),
+
+      // TaskDump
+      flag("TaskDump.enabled", "false", "dump task timings at TaskDump.steps"),
+      integers("TaskDump.steps", "[]", 0, inf, "steps to dump"),
+      text("TaskDump.directory", "\"\"", "\"\" = Snapshots.directory"),
+  };
+}
+
+}  // namespace
+
+const std::vector<ParamSpec>& schema() {
+  static const std::vector<ParamSpec> table = build();
+  return table;
+}
+
+}  // namespace vpmhd::config

@@ -1,0 +1,59 @@
+#pragma once
+// The cell decomposition of SWIFT (Schaller et al. 2016, Sec. 2): a periodic top-level grid of
+// cells no smaller than the largest search radius, each split into a 2^Dim tree until a leaf
+// holds at most Runtime.cell_split_size particles. Pair tasks act on neighbouring top cells and
+// recurse down the trees, pruning sub-cell pairs whose bounding boxes are out of reach.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/particles.hpp"
+
+namespace vpmhd {
+
+struct Box {
+  std::array<double, 3> L{1, 1, 1};
+  int dim = 3;
+};
+
+struct Cell {
+  int first = 0, count = 0;   // particle range [first, first+count)
+  int depth = 0;
+  int top = 0;                // index of its top-level cell
+  int child_first = -1;       // children are contiguous in Cells::cells; -1 for a leaf
+  int n_children = 0;
+  std::array<double, 3> lo{}, hi{};  // bounding box of its particles (refreshed after the drift)
+  double hmax = 0;            // largest support radius inside (refreshed by drift and ghost)
+  bool leaf() const { return child_first < 0; }
+};
+
+// An unordered neighbouring pair of top cells. `shift` is added to the positions of cj's
+// particles to bring them next to ci across a periodic boundary.
+struct CellPair {
+  int ci, cj;
+  std::array<double, 3> shift;
+  int offset_class;  // which of the (3^Dim - 1)/2 offsets produced it (used to colour tasks)
+};
+
+struct Cells {
+  std::array<int, 3> n{1, 1, 1};       // top cells per dimension
+  std::array<double, 3> width{1, 1, 1};
+  int n_top = 0;
+  std::vector<Cell> cells;             // top cells first, then all sub-cells
+  std::vector<CellPair> pairs;
+  // For each top cell: the top cells within reach (itself included) with their shifts, used by
+  // the ghost to redo the density of particles whose h has not converged.
+  std::vector<std::vector<std::pair<int, std::array<double, 3>>>> neighbours;
+
+  int top_index(const std::array<int, 3>& c) const { return (c[2] * n[1] + c[1]) * n[0] + c[0]; }
+};
+
+// Sort the particles into cells (they are permuted in place) and build the trees.
+// `reach` is the largest search radius any interaction may need before the next rebuild;
+// `target` the wanted particles per top cell; throws if the box cannot hold 2 cells per side.
+Cells build_cells(Particles& p, const Box& box, double reach, int target, int split_size);
+
+// Recompute the bounding boxes and hmax of a top cell's tree from its particles.
+void refresh_cell_bounds(Cells& cells, int top, const Particles& p, int dim);
+
+}  // namespace vpmhd

@@ -1,0 +1,167 @@
+#pragma once
+// The flux through one effective face (Hopkins 2015, Sec. 2.3-2.5; the paper's Eq. 10 and 26):
+// linear reconstruction of the primitives to the face, GIZMO's pairwise slope limiter, rotation
+// into the face frame, the Riemann solve in the frame of the face (Lagrangian for MFM, the
+// pair's mean velocity for MFV), and the boost back to the lab frame.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include "core/particles.hpp"
+#include "hydro/config.hpp"
+#include "riemann/hllc.hpp"
+#include "riemann/hlld.hpp"
+
+namespace vpmhd {
+
+struct FaceFlux {
+  double F[N_CONS_MAX] = {};  // lab-frame flux per unit area, conserved components
+  double vsig = 0;            // pairwise signal speed
+  double Bn = 0, psi = 0;     // Eq. 15 and 16 face values (MHD)
+  double ch = 0;
+};
+
+// GIZMO's pairwise limiter: keep the face value between the two particle values, allowing a
+// bounded overshoot, and never let a positive quantity change sign.
+inline double pairwise_limit(double q_rec, double qi, double qj, bool positive) {
+  if (qi == qj) return qi;
+  constexpr double psi1 = 0.5, psi2 = 0.25;
+  const double dq = std::fabs(qi - qj);
+  const double qmin = std::min(qi, qj), qmax = std::max(qi, qj);
+  const double qbar = 0.5 * (qi + qj);
+  double lo = qmin - psi1 * dq, hi = qmax + psi1 * dq;
+  if (positive && lo <= 0) lo = qmin * qmin / (qmin + psi1 * dq);
+  if (qi < qj) return std::max(lo, std::min(q_rec, qbar + psi2 * dq));
+  return std::min(hi, std::max(q_rec, qbar - psi2 * dq));
+}
+
+template <int Dim>
+inline void face_basis(const double* n, double* t1, double* t2) {
+  if constexpr (Dim == 1) {
+    t1[0] = 0; t1[1] = 1; t1[2] = 0;
+    t2[0] = 0; t2[1] = 0; t2[2] = 1;
+  } else if constexpr (Dim == 2) {
+    t1[0] = -n[1]; t1[1] = n[0]; t1[2] = 0;
+    t2[0] = 0; t2[1] = 0; t2[2] = 1;
+  } else {
+    double a[3] = {0, 0, 0};
+    if (std::fabs(n[0]) < 0.9) a[0] = 1;
+    else a[1] = 1;
+    t1[0] = a[1] * n[2] - a[2] * n[1];
+    t1[1] = a[2] * n[0] - a[0] * n[2];
+    t1[2] = a[0] * n[1] - a[1] * n[0];
+    const double inv = 1.0 / std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
+    for (int d = 0; d < 3; ++d) t1[d] *= inv;
+    t2[0] = n[1] * t1[2] - n[2] * t1[1];
+    t2[1] = n[2] * t1[0] - n[0] * t1[2];
+    t2[2] = n[0] * t1[1] - n[1] * t1[0];
+  }
+}
+
+// Reconstructed primitives of particle k at displacement s (from k to the face).
+template <int Dim>
+inline void reconstruct(const Particles& p, int k, const double* s, double* w) {
+  const int np = p.n_prim, ng = p.n_grad;
+  const double* q = &p.prim[k * np];
+  const double* g = &p.grad[k * ng * 3];
+  for (int f = 0; f < np; ++f) {
+    double v = q[f];
+    for (int d = 0; d < Dim; ++d) v += g[3 * f + d] * s[d];
+    w[f] = v;
+  }
+}
+
+template <int Dim, class S>
+inline bool face_flux(const Particles& p, const PhysicsConfig& cfg, int i, int j, const double* dx, double r,
+                      const double* A, double amag, FaceFlux& out, std::atomic<long>* retries) {
+  const int np = p.n_prim;
+  double n[3] = {0, 0, 0}, t1[3], t2[3];
+  for (int d = 0; d < Dim; ++d) n[d] = A[d] / amag;
+  face_basis<Dim>(n, t1, t2);
+  const double* qi = &p.prim[i * np];
+  const double* qj = &p.prim[j * np];
+  double wL[N_PRIM_MAX], wR[N_PRIM_MAX];
+  {
+    double si[3] = {0, 0, 0}, sj[3] = {0, 0, 0};
+    for (int d = 0; d < Dim; ++d) { si[d] = 0.5 * dx[d]; sj[d] = -0.5 * dx[d]; }
+    reconstruct<Dim>(p, i, si, wL);
+    reconstruct<Dim>(p, j, sj, wR);
+  }
+  if (cfg.pairwise_limiter) {
+    for (int f = 0; f < np; ++f) {
+      const bool pos = (f == W_RHO || f == W_P);
+      wL[f] = pairwise_limit(wL[f], qi[f], qj[f], pos);
+      wR[f] = pairwise_limit(wR[f], qj[f], qi[f], pos);
+    }
+  }
+  // The face moves with the pair's mean velocity; MFM then follows the contact within it.
+  double vf[3];
+  for (int d = 0; d < 3; ++d) vf[d] = 0.5 * (qi[W_VX + d] + qj[W_VX + d]);
+
+  auto make_state = [&](const double* w) {
+    riemann::FaceState s;
+    s.rho = w[W_RHO];
+    s.P = w[W_P];
+    double u[3];
+    for (int d = 0; d < 3; ++d) u[d] = w[W_VX + d] - vf[d];
+    s.v[0] = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
+    s.v[1] = u[0] * t1[0] + u[1] * t1[1] + u[2] * t1[2];
+    s.v[2] = u[0] * t2[0] + u[1] * t2[1] + u[2] * t2[2];
+    if constexpr (S::has_B) {
+      const double* B = &w[W_BX];
+      s.B[0] = B[0] * n[0] + B[1] * n[1] + B[2] * n[2];
+      s.B[1] = B[0] * t1[0] + B[1] * t1[1] + B[2] * t1[2];
+      s.B[2] = B[0] * t2[0] + B[1] * t2[1] + B[2] * t2[2];
+    } else {
+      s.B[0] = s.B[1] = s.B[2] = 0;
+    }
+    return s;
+  };
+  const riemann::FaceMotion motion = cfg.mfv ? riemann::FaceMotion::Eulerian : riemann::FaceMotion::Lagrangian;
+  riemann::FaceState L = make_state(wL), R = make_state(wR);
+  if constexpr (S::has_B) S::template face_normal_field<Dim>(p, cfg, i, j, L, R, out);
+  auto solve = [&](const riemann::FaceState& a, const riemann::FaceState& b) {
+    if constexpr (S::has_B) return riemann::hlld(a, b, cfg.gamma, motion);
+    else return riemann::hllc(a, b, cfg.gamma, motion);
+  };
+  riemann::RiemannFlux rf;
+  const bool admissible = L.rho > 0 && R.rho > 0 && L.P > 0 && R.P > 0;
+  if (admissible) rf = solve(L, R);
+  if (!admissible || !rf.ok) {
+    if (!cfg.first_order_retry) return false;
+    if (retries) retries->fetch_add(1, std::memory_order_relaxed);
+    L = make_state(qi);
+    R = make_state(qj);
+    if constexpr (S::has_B) S::template face_normal_field<Dim>(p, cfg, i, j, L, R, out);
+    rf = solve(L, R);
+    if (!rf.ok) return false;
+  }
+  if constexpr (S::has_B) S::count_fallback(rf.hll_fallback);
+
+  // Back to lab axes and the lab frame.
+  double mom[3];
+  for (int d = 0; d < 3; ++d) mom[d] = rf.mom[0] * n[d] + rf.mom[1] * t1[d] + rf.mom[2] * t2[d];
+  const double mass = rf.mass;
+  const double vf2 = vf[0] * vf[0] + vf[1] * vf[1] + vf[2] * vf[2];
+  out.F[C_MASS] = mass;
+  for (int d = 0; d < 3; ++d) out.F[C_MOMX + d] = mom[d] + vf[d] * mass;
+  out.F[C_ENERGY] = rf.energy + vf[0] * mom[0] + vf[1] * mom[1] + vf[2] * mom[2] + 0.5 * vf2 * mass;
+  if constexpr (S::has_B) S::template face_induction_flux<Dim>(rf, n, t1, t2, vf, L, motion, out);
+
+  // Pairwise signal speed for the CFL condition (Hopkins 2015, Eq. 31).
+  double ci, cj;
+  if constexpr (S::has_B) {
+    ci = S::fast_speed_max(qi, cfg.gamma);
+    cj = S::fast_speed_max(qj, cfg.gamma);
+  } else {
+    ci = std::sqrt(cfg.gamma * qi[W_P] / qi[W_RHO]);
+    cj = std::sqrt(cfg.gamma * qj[W_P] / qj[W_RHO]);
+  }
+  double vr = 0;
+  for (int d = 0; d < Dim; ++d) vr += (qj[W_VX + d] - qi[W_VX + d]) * dx[d];
+  vr /= r;
+  out.vsig = ci + cj - std::min(0.0, vr);
+  return true;
+}
+
+}  // namespace vpmhd

@@ -1,0 +1,316 @@
+#pragma once
+// The particle passes of the meshless Godunov method (Hopkins 2015, MNRAS 450, 53; the paper's
+// Sec. 2.2-3.1): density and h (Eq. 13), volumes V = 1/omega (Eq. 11), the matrix gradients of
+// Eq. 9, effective faces A_ij (Eq. 10) and the face fluxes. Each pass is split into the per-leaf
+// kernels that the self and pair tasks call; the ghosts finish what the sums started.
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/particles.hpp"
+#include "geometry/cells.hpp"
+#include "geometry/linalg.hpp"
+#include "geometry/walk.hpp"
+#include "hydro/config.hpp"
+#include "hydro/face.hpp"
+#include "kernels/kernels.hpp"
+
+namespace vpmhd {
+
+template <int Dim, class S>
+struct Passes {
+  Particles& p;
+  const Cells& cs;
+  const Kernel<Dim>& K;
+  const PhysicsConfig& cfg;
+  double pred_dt = 0;                 // predicted state: cons + pred_dt * dcons (Eq. 26)
+  double hcap = 1e300;                // largest h the cell grid can serve this step
+  std::atomic<bool>* h_capped = nullptr;
+  std::atomic<long>* riemann_retries = nullptr;
+
+  static constexpr double Cnu = unit_ball_volume<Dim>();
+
+  // ---------------------------------------------------------------- density (Eq. 13)
+  void density_leaf_self(int a) {
+    const Cell& A = cs.cells[a];
+    for (int i = A.first; i < A.first + A.count; ++i) {
+      double w, dwr, dwh;
+      K.eval(0.0, p.h[i], w, dwr, dwh);
+      p.omega[i] += w;
+      p.domega_dh[i] += dwh;
+      for (int j = i + 1; j < A.first + A.count; ++j) density_pair_ij(i, j, nullptr);
+    }
+  }
+  void density_leaf_pair(int a, int b, const std::array<double, 3>& sh) {
+    const Cell& A = cs.cells[a];
+    const Cell& B = cs.cells[b];
+    for (int i = A.first; i < A.first + A.count; ++i)
+      for (int j = B.first; j < B.first + B.count; ++j) density_pair_ij(i, j, &sh);
+  }
+  inline void density_pair_ij(int i, int j, const std::array<double, 3>* sh) {
+    double r2 = 0;
+    for (int d = 0; d < Dim; ++d) {
+      const double dx = p.x[d][j] + (sh ? (*sh)[d] : 0.0) - p.x[d][i];
+      r2 += dx * dx;
+    }
+    const double hi = p.h[i], hj = p.h[j];
+    if (r2 >= hi * hi && r2 >= hj * hj) return;
+    const double r = std::sqrt(r2);
+    double w, dwr, dwh;
+    if (r < hi) { K.eval(r, hi, w, dwr, dwh); p.omega[i] += w; p.domega_dh[i] += dwh; }
+    if (r < hj) { K.eval(r, hj, w, dwr, dwh); p.omega[j] += w; p.domega_dh[j] += dwh; }
+  }
+
+  // omega and its h-derivative of one particle at trial support H, by a walk over the
+  // neighbouring top cells (used by the ghost for particles whose h has not converged).
+  void density_at(int i, double H, double& om, double& dom) const {
+    om = 0;
+    dom = 0;
+    const int top = find_top(i);
+    for (const auto& [c, sh] : cs.neighbours[top]) density_point_walk(i, H, c, sh, om, dom);
+  }
+  int find_top(int i) const {
+    // top cells are contiguous and ordered: binary search on first index
+    int lo = 0, hi = cs.n_top - 1;
+    while (lo < hi) {
+      const int mid = (lo + hi + 1) / 2;
+      if (cs.cells[mid].first <= i) lo = mid;
+      else hi = mid - 1;
+    }
+    while (lo > 0 && cs.cells[lo].count == 0) --lo;
+    return lo;
+  }
+  void density_point_walk(int i, double H, int c, const std::array<double, 3>& sh, double& om,
+                          double& dom) const {
+    const Cell& C = cs.cells[c];
+    if (C.count == 0) return;
+    double d2 = 0;
+    for (int d = 0; d < Dim; ++d) {
+      const double xi = p.x[d][i] - sh[d];
+      const double gap = std::max(C.lo[d] - xi, xi - C.hi[d]);
+      if (gap > 0) d2 += gap * gap;
+    }
+    if (d2 >= H * H) return;
+    if (!C.leaf()) {
+      for (int o = 0; o < C.n_children; ++o) density_point_walk(i, H, C.child_first + o, sh, om, dom);
+      return;
+    }
+    for (int j = C.first; j < C.first + C.count; ++j) {
+      double r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        const double dx = p.x[d][j] + sh[d] - p.x[d][i];
+        r2 += dx * dx;
+      }
+      if (r2 >= H * H) continue;
+      double w, dwr, dwh;
+      K.eval(std::sqrt(r2), H, w, dwr, dwh);
+      om += w;
+      dom += dwh;
+    }
+  }
+
+  // Safeguarded Newton iteration of Eq. 13 on h for one particle; returns iterations used.
+  int converge_h(int i) {
+    const double N = cfg.n_ngb;
+    double h = p.h[i], om = p.omega[i], dom = p.domega_dh[i];
+    double lo = 0, hi = 1e300;
+    int it = 0;
+    for (; it < cfg.h_max_iter; ++it) {
+      const double hd = std::pow(h, Dim);
+      const double f = Cnu * hd * om - N;
+      if (std::fabs(f) <= cfg.h_tol * N) break;
+      if (f < 0) lo = h;
+      else hi = h;
+      if (f < 0 && h >= hcap) {  // cannot grow further on this grid: ask for a rebuild
+        if (h_capped) h_capped->store(true, std::memory_order_relaxed);
+        p.flags[i] |= 2;
+        break;
+      }
+      const double fp = Cnu * (Dim * hd / h * om + hd * dom);
+      double hn = fp > 0 ? h - f / fp : -1.0;
+      if (!(hn > lo && hn < hi) || hn > 2 * h || hn < 0.5 * h) {
+        if (hi < 1e300 && lo > 0) hn = 0.5 * (lo + hi);
+        else hn = f < 0 ? 1.26 * h : 0.8 * h;
+      }
+      h = std::min(hn, hcap);
+      density_at(i, h, om, dom);
+    }
+    if (it == cfg.h_max_iter)
+      throw std::runtime_error("h iteration did not converge for particle " + std::to_string(p.id[i]) +
+                               " (Kernel.h_max_iterations=" + std::to_string(cfg.h_max_iter) + ")");
+    p.h[i] = h;
+    p.omega[i] = om;
+    p.domega_dh[i] = dom;
+    return it;
+  }
+
+  // ---------------------------------------------------------------- gradients (Eq. 9)
+  inline double gval(int i, int f) const {
+    return f < p.n_prim ? p.prim[i * p.n_prim + f] : p.extra[i * p.n_extra + (f - p.n_prim)];
+  }
+  void gradient_leaf_self(int a) {
+    const Cell& A = cs.cells[a];
+    for (int i = A.first; i < A.first + A.count; ++i)
+      for (int j = i + 1; j < A.first + A.count; ++j) gradient_pair_ij(i, j, nullptr);
+  }
+  void gradient_leaf_pair(int a, int b, const std::array<double, 3>& sh) {
+    const Cell& A = cs.cells[a];
+    const Cell& B = cs.cells[b];
+    for (int i = A.first; i < A.first + A.count; ++i)
+      for (int j = B.first; j < B.first + B.count; ++j) gradient_pair_ij(i, j, &sh);
+  }
+  inline void gradient_pair_ij(int i, int j, const std::array<double, 3>* sh) {
+    double dx[3] = {0, 0, 0}, r2 = 0;
+    for (int d = 0; d < Dim; ++d) {
+      dx[d] = p.x[d][j] + (sh ? (*sh)[d] : 0.0) - p.x[d][i];
+      r2 += dx[d] * dx[d];
+    }
+    const double hi = p.h[i], hj = p.h[j];
+    if (r2 >= hi * hi && r2 >= hj * hj) return;
+    const double r = std::sqrt(r2);
+    const int ng = p.n_grad;
+    // Extrema and reach over every particle sharing a face, for the slope limiter.
+    p.rmax[i] = std::max(p.rmax[i], r);
+    p.rmax[j] = std::max(p.rmax[j], r);
+    for (int f = 0; f < ng; ++f) {
+      const double qi = gval(i, f), qj = gval(j, f);
+      double* mi = &p.gmin[i * ng + f];
+      double* Mi = &p.gmax[i * ng + f];
+      double* mj = &p.gmin[j * ng + f];
+      double* Mj = &p.gmax[j * ng + f];
+      *mi = std::min(*mi, qj); *Mi = std::max(*Mi, qj);
+      *mj = std::min(*mj, qi); *Mj = std::max(*Mj, qi);
+    }
+    if (r < hi) {
+      const double psi = K.W(r, hi) / p.omega[i];  // psi_j(x_i)
+      accumulate_moment(i, dx, psi, j, 1.0);
+    }
+    if (r < hj) {
+      const double psi = K.W(r, hj) / p.omega[j];  // psi_i(x_j)
+      accumulate_moment(j, dx, psi, i, -1.0);
+    }
+  }
+  // E_i += dx dx psi and the raw moments sum (q_j - q_i) dx psi; the T of Eq. 9 is applied in
+  // the gradient ghost, once, since it does not depend on j.
+  inline void accumulate_moment(int i, const double* dx, double psi, int j, double sign) {
+    double* E = &p.T[i * 9];
+    for (int r = 0; r < Dim; ++r)
+      for (int s = 0; s < Dim; ++s) E[3 * r + s] += dx[r] * dx[s] * psi;
+    const int ng = p.n_grad;
+    double* g = &p.grad[i * ng * 3];
+    for (int f = 0; f < ng; ++f) {
+      const double dq = (gval(j, f) - gval(i, f)) * psi * sign;
+      for (int d = 0; d < Dim; ++d) g[3 * f + d] += dq * dx[d];
+    }
+  }
+
+  // T = E^-1, gradients = T * moments, per-particle slope limiter (Hopkins 2015, Sec. 2.4).
+  void finish_gradients(int i) {
+    double E[9];
+    std::copy(&p.T[i * 9], &p.T[i * 9] + 9, E);
+    double cond = 0;
+    const bool ok = invert_sym<Dim>(E, &p.T[i * 9], cond);
+    p.cond[i] = ok ? cond : 1e300;
+    p.flags[i] = static_cast<std::uint8_t>((p.flags[i] & ~1u) | ((!ok || cond > cfg.cond_max) ? 1u : 0u));
+    const int ng = p.n_grad;
+    const double* T = &p.T[i * 9];
+    for (int f = 0; f < ng; ++f) {
+      double* g = &p.grad[(i * ng + f) * 3];
+      double out[3] = {0, 0, 0};
+      if (ok)
+        for (int r = 0; r < Dim; ++r)
+          for (int s = 0; s < Dim; ++s) out[r] += T[3 * r + s] * g[s];
+      for (int d = 0; d < 3; ++d) g[d] = out[d];
+    }
+    limit_gradients(i);
+  }
+  void limit_gradients(int i) {
+    if (cfg.beta <= 0) return;
+    const int ng = p.n_grad;
+    const double reach = 0.5 * p.rmax[i];
+    for (int f = 0; f < ng; ++f) {
+      double* g = &p.grad[(i * ng + f) * 3];
+      double gn = 0;
+      for (int d = 0; d < Dim; ++d) gn += g[d] * g[d];
+      gn = std::sqrt(gn);
+      const double dq = gn * reach;
+      if (!(dq > 0)) continue;
+      const double q = gval(i, f);
+      const double room = std::min(p.gmax[i * ng + f] - q, q - p.gmin[i * ng + f]);
+      const double alpha = std::clamp(cfg.beta * room / dq, 0.0, 1.0);
+      for (int d = 0; d < Dim; ++d) g[d] *= alpha;
+    }
+  }
+
+  // ---------------------------------------------------------------- fluxes (Eq. 10, 26)
+  void flux_leaf_self(int a) {
+    const Cell& A = cs.cells[a];
+    for (int i = A.first; i < A.first + A.count; ++i)
+      for (int j = i + 1; j < A.first + A.count; ++j) flux_pair_ij(i, j, nullptr);
+  }
+  void flux_leaf_pair(int a, int b, const std::array<double, 3>& sh) {
+    const Cell& A = cs.cells[a];
+    const Cell& B = cs.cells[b];
+    for (int i = A.first; i < A.first + A.count; ++i)
+      for (int j = B.first; j < B.first + B.count; ++j) flux_pair_ij(i, j, &sh);
+  }
+  inline void flux_pair_ij(int i, int j, const std::array<double, 3>* sh) {
+    double dx[3] = {0, 0, 0}, r2 = 0;
+    for (int d = 0; d < Dim; ++d) {
+      dx[d] = p.x[d][j] + (sh ? (*sh)[d] : 0.0) - p.x[d][i];
+      r2 += dx[d] * dx[d];
+    }
+    const double hi = p.h[i], hj = p.h[j];
+    if (r2 >= hi * hi && r2 >= hj * hj) return;
+    const double r = std::sqrt(r2);
+    const double Vi = p.volume[i], Vj = p.volume[j];
+    double Aij[3] = {0, 0, 0};
+    if ((p.flags[i] | p.flags[j]) & 1) {
+      // Ill-conditioned E: the SPH-like radial face GIZMO falls back to.
+      double w, dwi = 0, dwj = 0, tmp;
+      if (r < hi) K.eval(r, hi, w, dwi, tmp);
+      if (r < hj) K.eval(r, hj, w, dwj, tmp);
+      const double s = (Vi * Vi * std::fabs(dwi) + Vj * Vj * std::fabs(dwj)) / r;
+      for (int d = 0; d < Dim; ++d) Aij[d] = s * dx[d];
+    } else {
+      const double wi = r < hi ? K.W(r, hi) * Vi * Vi : 0.0;
+      const double wj = r < hj ? K.W(r, hj) * Vj * Vj : 0.0;
+      const double* Ti = &p.T[i * 9];
+      const double* Tj = &p.T[j * 9];
+      for (int a = 0; a < Dim; ++a)
+        for (int b = 0; b < Dim; ++b) Aij[a] += (wi * Ti[3 * a + b] + wj * Tj[3 * a + b]) * dx[b];
+    }
+    double amag2 = 0;
+    for (int d = 0; d < Dim; ++d) amag2 += Aij[d] * Aij[d];
+    if (!(amag2 > 0)) return;
+    const double amag = std::sqrt(amag2);
+    FaceFlux ff;
+    const bool ok = face_flux<Dim, S>(p, cfg, i, j, dx, r, Aij, amag, ff, riemann_retries);
+    if (!ok)
+      throw std::runtime_error("Riemann solver failed at the face between particles " + std::to_string(p.id[i]) +
+                               " and " + std::to_string(p.id[j]) + " even with first-order states");
+    const int nc = p.n_cons;
+    double* di = &p.dcons[i * nc];
+    double* dj = &p.dcons[j * nc];
+    for (int k = 0; k < nc; ++k) {
+      const double F = ff.F[k] * amag;
+      di[k] -= F;
+      dj[k] += F;
+    }
+    p.vsig[i] = std::max(p.vsig[i], ff.vsig);
+    p.vsig[j] = std::max(p.vsig[j], ff.vsig);
+    if constexpr (S::has_B) S::template face_sources<Dim>(p, i, j, Aij, amag, ff);
+  }
+
+  // ---------------------------------------------------------------- per-cell tasks
+  template <class Fn>
+  void for_particles(int top, Fn&& fn) {
+    const Cell& C = cs.cells[top];
+    for (int i = C.first; i < C.first + C.count; ++i) fn(i);
+  }
+};
+
+}  // namespace vpmhd

@@ -1,0 +1,167 @@
+#include "io/output.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "build_info.hpp"
+#include "config/params.hpp"
+#include "io/snapshot.hpp"
+#include "tasks/task_types.hpp"
+#include "time/simulation.hpp"
+
+namespace vpmhd::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string hostname() {
+  char buf[256] = {0};
+  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
+  return buf;
+}
+
+// Write text to `path` through a temporary name, so a crash never leaves a half-written file.
+void write_text_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw std::runtime_error(path + ": cannot write");
+    f << text;
+    if (!f) throw std::runtime_error(path + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+}  // namespace
+
+RunOutput::RunOutput(const config::Params& prm, bool quiet, int dim, const char* scheme)
+    : prm_(prm), dim_(dim) {
+  dir_ = prm.get_string("Snapshots.directory");
+  basename_ = prm.get_string("Snapshots.basename");
+  dump_dir_ = prm.get_string("TaskDump.directory");
+  if (dump_dir_.empty()) dump_dir_ = dir_;
+  progress_ = prm.get_bool("Statistics.progress") && !quiet;
+  stats_enabled_ = prm.get_bool("Statistics.enabled");
+  stats_every_ = prm.get_int("Statistics.every");
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw std::runtime_error("Snapshots.directory=" + dir_ + ": cannot create: " + ec.message());
+  fs::create_directories(dump_dir_, ec);
+  write_text_atomically(dir_ + "/used_parameters.yml", prm.to_yaml());
+  if (stats_enabled_) {
+    stats_.open(dir_ + "/statistics.csv");
+    stats_ << "step,time,dt,active,mass,momentum_x,momentum_y,momentum_z,e_kin,e_therm,e_mag,e_total,"
+              "divb_max,divb_mean,wall_ms\n";
+    stats_ << std::setprecision(17);
+  }
+  timesteps_.open(dir_ + "/timesteps.txt");
+  timesteps_ << "# vpmhd " << build::version << " timesteps log\n"
+             << "# host: " << hostname() << "\n# git revision: " << build::git_revision
+             << "\n# compiler: " << build::compiler << "\n# flags: " << build::flags << "\n# dimension: " << dim
+             << "  Hydro.scheme: " << prm.get_string("Hydro.scheme") << "  MHD.scheme: " << scheme
+             << "\n# step time dt min_bin max_bin updates wall_ms\n";
+  timesteps_ << std::setprecision(10);
+  if (progress_)
+    std::cout << "# vpmhd " << build::version << " (" << build::git_revision << ") scene "
+              << prm.get_string("Scene.name") << ", " << dim << "D, " << prm.get_string("Hydro.scheme") << ", MHD "
+              << scheme << ", output " << dir_ << "\n# step time dt active wall_ms" << std::endl;
+}
+
+void RunOutput::step_row(long step, double time, double dt, int bin, long active, const Totals& t,
+                         double wall_ms) {
+  if (stats_enabled_ && step % stats_every_ == 0) {
+    stats_ << step << ',' << time << ',' << dt << ',' << active << ',' << t.mass << ',' << t.momentum[0] << ','
+           << t.momentum[1] << ',' << t.momentum[2] << ',' << t.e_kin << ',' << t.e_therm << ',' << t.e_mag << ','
+           << t.e_total() << ',' << t.divb_max << ',' << t.divb_mean << ',' << wall_ms << '\n';
+  }
+  timesteps_ << step << ' ' << time << ' ' << dt << ' ' << bin << ' ' << bin << ' ' << active << ' ' << wall_ms
+             << '\n';
+  if (progress_)
+    std::cout << std::setw(7) << step << ' ' << std::setprecision(6) << std::setw(12) << time << ' '
+              << std::setw(12) << dt << ' ' << std::setw(9) << active << ' ' << std::setw(9) << std::setprecision(4)
+              << wall_ms << '\n';
+}
+
+void write_state(const std::string& path, const Simulation& sim, const config::Params& prm, int dim) {
+  SnapshotHeader h;
+  h.time = sim.time();
+  for (int d = 0; d < 3; ++d) h.box[d] = sim.box().L[d];
+  h.dimension = dim;
+  h.npart = static_cast<long long>(sim.particles().n);
+  h.code_version = build::version;
+  h.git_revision = build::git_revision;
+  h.compiler = build::compiler;
+  auto params = prm.flat();
+  params.emplace_back("Kernel:support_over_h", "1");
+  write_snapshot(path, h, sim.export_datasets(), params);
+}
+
+void RunOutput::snapshot(const Simulation& sim, double time) {
+  std::ostringstream name;
+  name << dir_ << '/' << basename_ << '_' << std::setw(4) << std::setfill('0') << snap_count_++ << ".hdf5";
+  write_state(name.str(), sim, prm_, dim_);
+  if (progress_) std::cout << "# snapshot " << name.str() << " at t=" << time << std::endl;
+  stats_.flush();
+  timesteps_.flush();
+}
+
+void RunOutput::task_dump(long step, const std::vector<tasks::Task>& tasks,
+                          const std::vector<std::pair<int, int>>& edges, const std::vector<tasks::TaskRecord>& recs) {
+  std::ostringstream stem;
+  stem << dump_dir_ << "/tasks_step_" << std::setw(6) << std::setfill('0') << step;
+  std::int64_t t0 = recs.empty() ? 0 : recs.front().start_ns;
+  for (const auto& r : recs) t0 = std::min(t0, r.start_ns);
+  std::ostringstream csv, json, dot, deps;
+  csv << "step,task_id,type,cell_i,cell_j,depth,count,thread,start_ns,end_ns\n";
+  json << "{\"displayTimeUnit\":\"ns\",\"traceEvents\":[";
+  bool first = true;
+  for (const auto& r : recs) {
+    const auto& t = tasks[r.task];
+    const auto type = tasks::name(t.type);
+    csv << step << ',' << r.task << ',' << type << ',' << t.ci << ',' << t.cj << ',' << t.depth << ',' << t.count
+        << ',' << r.thread << ',' << (r.start_ns - t0) << ',' << (r.end_ns - t0) << '\n';
+    json << (first ? "" : ",") << "\n{\"name\":\"" << type << "\",\"cat\":\"" << type
+         << "\",\"ph\":\"X\",\"pid\":0,\"tid\":" << r.thread << ",\"ts\":" << std::fixed << std::setprecision(3)
+         << (r.start_ns - t0) * 1e-3 << ",\"dur\":" << (r.end_ns - r.start_ns) * 1e-3
+         << ",\"args\":{\"task_id\":" << r.task << ",\"cell_i\":" << t.ci << ",\"cell_j\":" << t.cj
+         << ",\"depth\":" << t.depth << ",\"count\":" << t.count << "}}";
+    first = false;
+  }
+  json << "\n]}\n";
+  deps << "from,to\n";
+  dot << "digraph step_" << step << " {\n  node [shape=box];\n";
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const auto& t = tasks[k];
+    dot << "  t" << k << " [label=\"" << tasks::name(t.type) << "\\n" << t.ci;
+    if (t.cj >= 0) dot << "-" << t.cj;
+    dot << "\"];\n";
+  }
+  for (auto [a, b] : edges) {
+    deps << a << ',' << b << '\n';
+    dot << "  t" << a << " -> t" << b << ";\n";
+  }
+  dot << "}\n";
+  write_text_atomically(stem.str() + ".csv", csv.str());
+  write_text_atomically(stem.str() + ".json", json.str());
+  write_text_atomically(stem.str() + ".dot", dot.str());
+  write_text_atomically(stem.str() + "_deps.csv", deps.str());
+}
+
+void RunOutput::finish(long steps, long updates, double wall_s, std::size_t n, std::size_t bytes_pp, long fallbacks,
+                       long retries) {
+  const double rate = wall_s > 0 ? updates / wall_s : 0;
+  std::ostringstream s;
+  s << "# finished: " << steps << " steps, " << updates << " particle updates in " << wall_s << " s: " << rate
+    << " updates/s (" << (updates > 0 ? 1e6 * wall_s / updates : 0) << " us per update), " << n << " particles, "
+    << bytes_pp << " B/particle, HLLD->HLL fallbacks " << fallbacks << ", first-order retries " << retries;
+  timesteps_ << s.str() << '\n';
+  timesteps_.flush();
+  stats_.flush();
+  if (progress_) std::cout << s.str() << std::endl;
+}
+
+}  // namespace vpmhd::io

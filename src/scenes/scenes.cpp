@@ -1,0 +1,175 @@
+#include "scenes/scenes.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+
+#include "config/params.hpp"
+#include "io/snapshot.hpp"
+
+namespace vpmhd {
+
+void InitialConditions::add(const std::array<double, 3>& pos, double mass, double density, double pressure,
+                            const std::array<double, 3>& vel, const std::array<double, 3>& b,
+                            const std::array<double, 3>& a) {
+  x.push_back(pos);
+  v.push_back(vel);
+  B.push_back(b);
+  A.push_back(a);
+  m.push_back(mass);
+  rho.push_back(density);
+  P.push_back(pressure);
+  ep.push_back({0, 0});
+  id.push_back(x.size());
+}
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+// A uniform lattice of n_x x n_y x n_z points filling [lo, hi) with cell-centred spacing.
+template <class F>
+void lattice(int dim, const std::array<int, 3>& n, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+             F&& f) {
+  const int nz = dim > 2 ? n[2] : 1, ny = dim > 1 ? n[1] : 1;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        std::array<double, 3> x{lo[0] + (i + 0.5) * (hi[0] - lo[0]) / n[0],
+                                dim > 1 ? lo[1] + (j + 0.5) * (hi[1] - lo[1]) / n[1] : 0.0,
+                                dim > 2 ? lo[2] + (k + 0.5) * (hi[2] - lo[2]) / n[2] : 0.0};
+        f(x);
+      }
+}
+
+InitialConditions sod_1d(const config::Params& prm) {
+  // Periodic [0,2]: (rho,P) = (1,1) on [0,1), (0.125,0.1) on [1,2); equal-mass particles, so the
+  // right half has 1/8 of the left's number density.
+  InitialConditions ic;
+  ic.box.dim = 1;
+  ic.box.L = {2, 1, 1};
+  const int nl = static_cast<int>(prm.get_int("Scene.resolution"));
+  const int nr = std::max(2, static_cast<int>(std::lround(nl * 0.125)));
+  const double m = 1.0 / nl;
+  for (int i = 0; i < nl; ++i) ic.add({(i + 0.5) / nl, 0, 0}, m, 1.0, 1.0, {0, 0, 0});
+  const double mr = 0.125 / nr;
+  for (int i = 0; i < nr; ++i) ic.add({1.0 + (i + 0.5) / nr, 0, 0}, mr, 0.125, 0.1, {0, 0, 0});
+  return ic;
+}
+
+InitialConditions gresho_2d(const config::Params& prm) {
+  // Gresho & Chan (1990) vortex in the unit box, as in Springel (2010) and Hopkins (2015).
+  InitialConditions ic;
+  ic.box.dim = 2;
+  ic.box.L = {1, 1, 1};
+  const int n = static_cast<int>(prm.get_int("Scene.resolution"));
+  const double m = 1.0 / (static_cast<double>(n) * n);
+  lattice(2, {n, n, 1}, {0, 0, 0}, {1, 1, 1}, [&](const std::array<double, 3>& x) {
+    const double dx = x[0] - 0.5, dy = x[1] - 0.5, r = std::hypot(dx, dy);
+    double vphi, P;
+    if (r < 0.2) { vphi = 5 * r; P = 5 + 12.5 * r * r; }
+    else if (r < 0.4) { vphi = 2 - 5 * r; P = 9 + 12.5 * r * r - 20 * r + 4 * std::log(5 * r); }
+    else { vphi = 0; P = 3 + 4 * std::log(2.0); }
+    const double vx = r > 0 ? -vphi * dy / r : 0, vy = r > 0 ? vphi * dx / r : 0;
+    ic.add(x, m, 1.0, P, {vx, vy, 0});
+  });
+  return ic;
+}
+
+InitialConditions uniform(const config::Params& prm) {
+  // A periodic box of unit density and pressure, with the lattice and velocities perturbed by
+  // Scene.perturbation: the conservation and determinism tests run on it.
+  InitialConditions ic;
+  long dim = prm.get_int("Scene.dimension");
+  if (dim == 0) dim = 2;
+  ic.box.dim = static_cast<int>(dim);
+  ic.box.L = {1, 1, 1};
+  const int n = static_cast<int>(prm.get_int("Scene.resolution"));
+  const double eps = prm.get_double("Scene.perturbation");
+  std::mt19937_64 rng(static_cast<std::uint64_t>(prm.get_int("Scene.seed")));
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double dx = 1.0 / n;
+  const double m = std::pow(dx, static_cast<double>(dim));
+  const auto Bu = prm.get_double_list("MHD.B0");
+  lattice(ic.box.dim, {n, n, n}, {0, 0, 0}, {1, 1, 1}, [&](std::array<double, 3> x) {
+    std::array<double, 3> v{0, 0, 0};
+    for (int d = 0; d < ic.box.dim; ++d) {
+      x[d] += 0.25 * eps * dx * u(rng);
+      v[d] = eps * u(rng);
+    }
+    const double P = 1.0 + 0.5 * eps * u(rng);
+    std::array<double, 3> B{0, 0, 0};
+    for (std::size_t d = 0; d < Bu.size() && d < 3; ++d) B[d] = Bu[d];
+    ic.add(x, m, 1.0, P, v, B);
+  });
+  for (std::size_t d = 0; d < Bu.size() && d < 3; ++d) ic.B0[d] = Bu[d];
+  return ic;
+}
+
+InitialConditions from_file(const config::Params& prm) {
+  const std::string path = prm.get_string("Scene.ic_file");
+  const io::Snapshot s = io::read_snapshot(path);
+  InitialConditions ic;
+  ic.box.dim = s.header.dimension;
+  ic.box.L = {s.header.box[0], s.header.box[1], s.header.box[2]};
+  auto need = [&](const char* name, std::size_t cols) -> const io::Dataset& {
+    auto it = s.data.find(name);
+    if (it == s.data.end() || it->second.cols != cols)
+      throw std::runtime_error(path + ": Scene.ic_file needs /PartType0/" + std::string(name));
+    return it->second;
+  };
+  const auto& X = need("Coordinates", 3);
+  const auto& V = need("Velocities", 3);
+  const auto& M = need("Masses", 1);
+  const auto& R = need("Density", 1);
+  const auto& U = need("InternalEnergy", 1);
+  const double gamma = prm.get_double("Hydro.gamma");
+  const auto itB = s.data.find("MagneticField");
+  for (std::size_t k = 0; k < X.rows; ++k) {
+    std::array<double, 3> b{0, 0, 0};
+    if (itB != s.data.end()) b = {itB->second.f[3 * k], itB->second.f[3 * k + 1], itB->second.f[3 * k + 2]};
+    ic.add({X.f[3 * k], X.f[3 * k + 1], X.f[3 * k + 2]}, M.f[k], R.f[k], (gamma - 1) * R.f[k] * U.f[k],
+           {V.f[3 * k], V.f[3 * k + 1], V.f[3 * k + 2]}, b);
+  }
+  return ic;
+}
+
+}  // namespace
+
+const std::vector<SceneInfo>& scene_list() {
+  static const std::vector<SceneInfo> list = {
+      {"sod_1d", 1, "Sod shock tube in a periodic box [0,2], t=0.2",
+       {{"Scene.resolution", "400"}, {"Hydro.gamma", "1.4"}, {"TimeIntegration.time_end", "0.2"},
+        {"Snapshots.directory", "\"output/sod_1d\""}, {"Snapshots.times", "[0.1, 0.2]"}}},
+      {"gresho_2d", 2, "Gresho-Chan vortex in the unit box, t=1",
+       {{"Scene.resolution", "64"}, {"Hydro.gamma", "1.6666666666666667"}, {"TimeIntegration.time_end", "1.0"},
+        {"Snapshots.directory", "\"output/gresho_2d\""}, {"Snapshots.times", "[0.5, 1.0]"}}},
+      {"uniform", 0, "perturbed uniform periodic box (conservation and determinism checks)",
+       {{"Scene.resolution", "16"}, {"Scene.perturbation", "0.1"}, {"TimeIntegration.time_end", "1.0"},
+        {"Snapshots.directory", "\"output/uniform\""}}},
+      {"ic_file", 0, "initial conditions from an HDF5 file in the snapshot layout (Scene.ic_file)",
+       {{"Snapshots.directory", "\"output/ic_file\""}}},
+  };
+  return list;
+}
+
+const SceneInfo& scene_info(const std::string& name) {
+  for (const auto& s : scene_list())
+    if (s.name == name) return s;
+  std::string allowed;
+  for (const auto& s : scene_list()) allowed += (allowed.empty() ? "" : ", ") + s.name;
+  throw config::ParamError("Scene.name=" + name + ": unknown scene; allowed values: " + allowed);
+}
+
+InitialConditions make_scene(const config::Params& prm) {
+  const std::string name = prm.get_string("Scene.name");
+  if (name == "sod_1d") return sod_1d(prm);
+  if (name == "gresho_2d") return gresho_2d(prm);
+  if (name == "uniform") return uniform(prm);
+  if (name == "ic_file") return from_file(prm);
+  scene_info(name);  // throws naming the allowed scenes
+  throw config::ParamError("Scene.name=" + name + ": scene is listed but has no generator yet");
+}
+
+}  // namespace vpmhd

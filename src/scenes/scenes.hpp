@@ -1,0 +1,39 @@
+#pragma once
+// Built-in initial conditions. Each scene is a generator plus the parameter defaults that make
+// `vpmhd run --scene NAME` reproduce its documented setup.
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "geometry/cells.hpp"
+
+namespace vpmhd {
+namespace config { class Params; }
+
+struct InitialConditions {
+  Box box;
+  std::vector<std::array<double, 3>> x, v, B, A;  // A: vector potential (A_z in 2D) for vp
+  std::vector<double> m, rho, P;
+  std::vector<std::array<double, 2>> ep;           // Euler potentials (alpha, beta)
+  std::vector<std::uint64_t> id;
+  std::array<double, 3> B0{0, 0, 0};               // mean field kept apart from A (vp/ep)
+  std::size_t size() const { return x.size(); }
+  void add(const std::array<double, 3>& pos, double mass, double density, double pressure,
+           const std::array<double, 3>& vel, const std::array<double, 3>& b = {0, 0, 0},
+           const std::array<double, 3>& a = {0, 0, 0});
+};
+
+struct SceneInfo {
+  std::string name;
+  int dim;
+  std::string description;
+  std::map<std::string, std::string> defaults;  // parameter key -> YAML value
+};
+
+const std::vector<SceneInfo>& scene_list();
+const SceneInfo& scene_info(const std::string& name);  // throws for an unknown name
+InitialConditions make_scene(const config::Params& params);
+
+}  // namespace vpmhd

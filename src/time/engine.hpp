@@ -1,0 +1,487 @@
+#pragma once
+// One run of the meshless scheme for a fixed dimension and MHD scheme: KDK leapfrog with the
+// predicted state (the paper's Eq. 23-26) on the integer timeline, each step executed as the
+// cell task graph of tasks/graph.hpp.
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "config/params.hpp"
+#include "geometry/cells.hpp"
+#include "geometry/walk.hpp"
+#include "hydro/config.hpp"
+#include "hydro/passes.hpp"
+#include "io/output.hpp"
+#include "io/snapshot.hpp"
+#include "scenes/scenes.hpp"
+#include "tasks/graph.hpp"
+#include "time/simulation.hpp"
+#include "time/timeline.hpp"
+
+namespace vpmhd {
+
+PhysicsConfig physics_from_params(const config::Params& prm, int dim);
+
+template <int Dim, class S>
+class Engine final : public Simulation {
+ public:
+  Engine(const config::Params& prm, InitialConditions ic, const RunOptions& opts)
+      : prm_(prm), opts_(opts), cfg_(physics_from_params(prm, Dim)), K_(cfg_.kernel),
+        timeline_(0.0, prm.get_double("TimeIntegration.time_end"), prm.get_double_list("Snapshots.times")) {
+    box_ = ic.box;
+    const long threads = opts.threads > 0 ? opts.threads : prm.get_int("Runtime.threads");
+    if (threads > 0)
+      control_ = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                       static_cast<std::size_t>(threads));
+    serial_ = prm.get_bool("Runtime.serial");
+    split_size_ = static_cast<int>(prm.get_int("Runtime.cell_split_size"));
+    task_size_ = static_cast<int>(prm.get_int("Runtime.task_size"));
+    max_steps_ = prm.get_int("TimeIntegration.max_steps");
+    dt_min_ = prm.get_double("TimeIntegration.dt_min");
+    dt_max_ = prm.get_double("TimeIntegration.dt_max");
+    dump_steps_ = prm.get_int_list("TaskDump.steps");
+    if (!prm.get_bool("TaskDump.enabled")) dump_steps_.clear();
+    for (long s : opts.dump_steps) dump_steps_.push_back(s);
+    load(ic);
+  }
+
+  // ------------------------------------------------------------------ Simulation interface
+  void initialise() override {
+    if (initialised_) return;
+    wall_start_ = clock::now();
+    rebuild();
+    run_graph(0.0, false);
+    initialised_ = true;
+  }
+
+  bool step() override {
+    if (!initialised_) initialise();
+    if (timeline_.finished() || (max_steps_ > 0 && steps_ >= max_steps_)) return false;
+    const auto t0 = clock::now();
+    double dt_want = std::clamp(dt_next_, 0.0, dt_max_);
+    const int b = timeline_.bin_for(dt_want);
+    const double dt = timeline_.dt_of_bin(b);
+    if (dt < dt_min_)
+      throw std::runtime_error("time step " + std::to_string(dt) + " fell below TimeIntegration.dt_min=" +
+                               std::to_string(dt_min_) + " at t=" + std::to_string(timeline_.time()));
+    std::fill(p_.bin.begin(), p_.bin.end(), b);
+    maybe_rebuild(dt);
+    const bool record = std::find(dump_steps_.begin(), dump_steps_.end(), steps_ + 1) != dump_steps_.end();
+    run_graph(dt, record);
+    const bool output_time = timeline_.advance(b);
+    ++steps_;
+    updates_ += static_cast<long>(p_.n);
+    dt_last_ = dt;
+    const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+    if (out_) {
+      out_->step_row(steps_, timeline_.time(), dt, b, static_cast<long>(p_.n), totals(), ms);
+      if (record) out_->task_dump(steps_, graph_->tasks(), graph_->edges(), records_);
+      if (output_time && (!timeline_.finished() || prm_.get_bool("Snapshots.write_final")))
+        out_->snapshot(*this, timeline_.time());
+    }
+    return !(timeline_.finished() || (max_steps_ > 0 && steps_ >= max_steps_));
+  }
+
+  int run() override {
+    if (opts_.write_output) out_ = std::make_unique<io::RunOutput>(prm_, opts_.quiet, Dim, S::name);
+    initialise();
+    if (out_ && prm_.get_bool("Snapshots.write_initial")) out_->snapshot(*this, 0.0);
+    while (step()) {
+    }
+    if (out_) {
+      if (max_steps_ > 0 && steps_ >= max_steps_ && !timeline_.finished() &&
+          prm_.get_bool("Snapshots.write_final"))
+        out_->snapshot(*this, timeline_.time());
+      out_->finish(steps_, updates_, wall_seconds(), p_.n, p_.bytes_per_particle(), riemann_fallbacks(),
+                   riemann_retries());
+    }
+    return 0;
+  }
+
+  Totals totals() const override {
+    Totals t;
+    const int nc = p_.n_cons;
+    double divsum = 0;
+    for (std::size_t i = 0; i < p_.n; ++i) {
+      const double* c = &p_.cons[i * nc];
+      t.mass += c[C_MASS];
+      double p2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        t.momentum[d] += c[C_MOMX + d];
+        p2 += c[C_MOMX + d] * c[C_MOMX + d];
+      }
+      const double ek = 0.5 * p2 / c[C_MASS];
+      double em = 0;
+      if constexpr (S::has_B) {
+        em = S::template magnetic_energy<Dim>(p_, cfg_, i);
+        const double d = S::template divb_measure<Dim>(p_, cfg_, i);
+        t.divb_max = std::max(t.divb_max, d);
+        divsum += d;
+      }
+      t.e_kin += ek;
+      t.e_mag += em;
+      t.e_therm += c[C_ENERGY] - ek - em;
+    }
+    if (p_.n) t.divb_mean = divsum / static_cast<double>(p_.n);
+    return t;
+  }
+  const Particles& particles() const override { return p_; }
+  const Box& box() const override { return box_; }
+  double time() const override { return timeline_.time(); }
+  long steps_done() const override { return steps_; }
+  double dt_last() const override { return dt_last_; }
+  long particle_updates() const override { return updates_; }
+  double wall_seconds() const override {
+    return std::chrono::duration<double>(clock::now() - wall_start_).count();
+  }
+  long riemann_fallbacks() const override {
+    if constexpr (S::has_B) return S::fallback_count();
+    else return 0;
+  }
+  long riemann_retries() const override { return retries_.load(); }
+  std::vector<io::Dataset> export_datasets() const override {
+    const std::size_t n = p_.n;
+    const int nc = p_.n_cons;
+    auto vec3 = [&](const char* name) { return io::Dataset{name, n, 3, std::vector<double>(3 * n, 0.0), {}}; };
+    auto scal = [&](const char* name) { return io::Dataset{name, n, 1, std::vector<double>(n, 0.0), {}}; };
+    io::Dataset X = vec3("Coordinates"), V = vec3("Velocities"), B = vec3("MagneticField");
+    io::Dataset M = scal("Masses"), R = scal("Density"), U = scal("InternalEnergy"), P = scal("Pressure"),
+                H = scal("SmoothingLength"), Vol = scal("Volume"), Div = scal("DivergenceOfMagneticField");
+    io::Dataset ID{"ParticleIDs", n, 1, {}, std::vector<long long>(n)};
+    io::Dataset TB{"TimeBin", n, 1, {}, std::vector<long long>(n)};
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* c = &p_.cons[i * nc];
+      const double m = c[C_MASS], vol = p_.volume[i];
+      double v2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        double x = d < Dim ? p_.x[d][i] : 0.0;
+        if (d < Dim) x -= box_.L[d] * std::floor(x / box_.L[d]);
+        X.f[3 * i + d] = x;
+        V.f[3 * i + d] = c[C_MOMX + d] / m;
+        v2 += V.f[3 * i + d] * V.f[3 * i + d];
+      }
+      double em = 0;
+      if constexpr (S::has_B) {
+        double b[3];
+        S::template field_at<Dim>(p_, cfg_, i, b);
+        for (int d = 0; d < 3; ++d) B.f[3 * i + d] = b[d];
+        em = S::template magnetic_energy<Dim>(p_, cfg_, i);
+        Div.f[i] = p_.divB[i];
+      }
+      M.f[i] = m;
+      R.f[i] = m / vol;
+      U.f[i] = std::max((c[C_ENERGY] - 0.5 * m * v2 - em) / m, cfg_.u_floor);
+      P.f[i] = (cfg_.gamma - 1.0) * R.f[i] * U.f[i];
+      H.f[i] = p_.h[i];
+      Vol.f[i] = vol;
+      ID.i[i] = static_cast<long long>(p_.id[i]);
+      TB.i[i] = p_.bin[i];
+    }
+    std::vector<io::Dataset> out{X, V, M, R, U, P, B, H, Vol, ID, TB, Div};
+    if constexpr (S::has_B) S::template export_extra<Dim>(p_, cfg_, out);
+    return out;
+  }
+  const std::vector<tasks::TaskRecord>& task_records() const override { return records_; }
+  const std::vector<tasks::Task>& graph_tasks() const override { return graph_->tasks(); }
+  const std::vector<std::pair<int, int>>& graph_edges() const override { return graph_->edges(); }
+
+ private:
+  using clock = std::chrono::steady_clock;
+
+  void load(const InitialConditions& ic) {
+    const std::size_t n = ic.size();
+    p_.n_cons = S::has_B ? N_CONS_MAX : N_CONS_HYDRO;
+    p_.n_prim = S::has_B ? N_PRIM_MAX : N_PRIM_HYDRO;
+    p_.n_extra = S::template n_extra<Dim>();
+    p_.n_grad = p_.n_prim + p_.n_extra;
+    p_.resize(n);
+    const double gamma = cfg_.gamma;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int d = 0; d < 3; ++d) {
+        p_.x[d][i] = d < Dim ? ic.x[i][d] : 0.0;
+        p_.v[d][i] = d < Dim || S::has_B ? ic.v[i][d] : 0.0;
+      }
+      const double m = ic.m[i], rho = ic.rho[i];
+      const double V = m / rho;
+      p_.id[i] = ic.id[i];
+      // Initial h from the local volume (Eq. 13 with a uniform neighbourhood); the ghost refines it.
+      p_.h[i] = std::pow(cfg_.n_ngb * V / unit_ball_volume<Dim>(), 1.0 / Dim);
+      p_.volume[i] = V;
+      double* c = &p_.cons[i * p_.n_cons];
+      c[C_MASS] = m;
+      double v2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        c[C_MOMX + d] = m * p_.v[d][i];
+        v2 += p_.v[d][i] * p_.v[d][i];
+      }
+      c[C_ENERGY] = m * (ic.P[i] / ((gamma - 1.0) * rho) + 0.5 * v2);
+      if constexpr (S::has_B) S::template load<Dim>(p_, cfg_, ic, i, V);
+    }
+    if constexpr (S::has_B) S::template load_globals<Dim>(cfg_, ic);
+  }
+
+  double max_h() const {
+    double h = 0;
+    for (std::size_t i = 0; i < p_.n; ++i) h = std::max(h, p_.h[i]);
+    return h;
+  }
+
+  void rebuild() {
+    // Positions may have left the box since the last rebuild; wrap them now, when the cells
+    // that relied on the unwrapped values are rebuilt.
+    for (int d = 0; d < Dim; ++d)
+      for (std::size_t i = 0; i < p_.n; ++i) {
+        double& x = p_.x[d][i];
+        x -= box_.L[d] * std::floor(x / box_.L[d]);
+        if (x >= box_.L[d]) x -= box_.L[d];
+      }
+    const double reach = 1.3 * max_h();
+    cells_ = build_cells(p_, box_, reach, task_size_, split_size_);
+    graph_ = std::make_unique<tasks::TaskGraph>(cells_, S::smoothing);
+    drift_since_rebuild_ = 0;
+    ++rebuilds_;
+  }
+
+  // Neighbours within max(h_i, h_j) must sit in adjacent top cells for the whole step.
+  void maybe_rebuild(double dt) {
+    double vmax = 0;
+    const int nc = p_.n_cons;
+    for (std::size_t i = 0; i < p_.n; ++i) {
+      const double* c = &p_.cons[i * nc];
+      const double* dc = &p_.dcons[i * nc];
+      const double m = c[C_MASS] + 0.5 * dt * dc[C_MASS];
+      double v2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        const double v = (c[C_MOMX + d] + 0.5 * dt * dc[C_MOMX + d]) / m;
+        v2 += v * v;
+      }
+      vmax = std::max(vmax, v2);
+    }
+    const double step_drift = std::sqrt(vmax) * dt;
+    double wmin = 1e300;
+    for (int d = 0; d < Dim; ++d) wmin = std::min(wmin, cells_.width[d]);
+    const double hcap = wmin - 2.0 * (drift_since_rebuild_ + step_drift);
+    if (hcap < 1.1 * max_h() || h_capped_.load()) {
+      h_capped_ = false;
+      rebuild();
+      for (int d = 0; d < Dim; ++d) wmin = std::min(wmin, cells_.width[d]);
+      wmin = 1e300;
+      for (int d = 0; d < Dim; ++d) wmin = std::min(wmin, cells_.width[d]);
+    }
+    drift_since_rebuild_ += step_drift;
+    hcap_ = wmin - 2.0 * drift_since_rebuild_;
+    if (hcap_ < max_h())
+      throw std::runtime_error("smoothing lengths outgrew the box: h=" + std::to_string(max_h()) +
+                               " needs cells wider than " + std::to_string(wmin));
+  }
+
+  void run_graph(double dt, bool record) {
+    if (hcap_ <= 0) {
+      double wmin = 1e300;
+      for (int d = 0; d < Dim; ++d) wmin = std::min(wmin, cells_.width[d]);
+      hcap_ = wmin;
+    }
+    Passes<Dim, S> P{p_, cells_, K_, cfg_, 0.5 * dt, hcap_, &h_capped_, &retries_};
+    dt_cell_.assign(cells_.n_top, 1e300);
+    records_.clear();
+    const std::function<void(const tasks::Task&)> body = [&](const tasks::Task& t) { execute(P, t, dt); };
+    graph_->run(body, serial_, record, &records_);
+    dt_next_ = *std::min_element(dt_cell_.begin(), dt_cell_.end());
+  }
+
+  void execute(Passes<Dim, S>& P, const tasks::Task& t, double dt) {
+    using tasks::TaskType;
+    static constexpr std::array<double, 3> zero{0, 0, 0};
+    const auto pair_of = [&](const tasks::Task& tk) -> const CellPair& { return cells_.pairs[tk.pair]; };
+    switch (t.type) {
+      case TaskType::drift: drift(t.ci, dt); break;
+      case TaskType::density_self:
+        walk_self<Dim>(cells_, t.ci, 1.0, [&](int a) { P.density_leaf_self(a); },
+                       [&](int a, int b) { P.density_leaf_pair(a, b, zero); });
+        break;
+      case TaskType::density_pair: {
+        const CellPair& pr = pair_of(t);
+        walk_pair<Dim>(cells_, pr.ci, pr.cj, pr.shift, 1.0,
+                       [&](int a, int b) { P.density_leaf_pair(a, b, pr.shift); });
+        break;
+      }
+      case TaskType::ghost: ghost(P, t.ci); break;
+      case TaskType::gradient_self:
+        walk_self<Dim>(cells_, t.ci, 1.0, [&](int a) { P.gradient_leaf_self(a); },
+                       [&](int a, int b) { P.gradient_leaf_pair(a, b, zero); });
+        break;
+      case TaskType::gradient_pair: {
+        const CellPair& pr = pair_of(t);
+        walk_pair<Dim>(cells_, pr.ci, pr.cj, pr.shift, 1.0,
+                       [&](int a, int b) { P.gradient_leaf_pair(a, b, pr.shift); });
+        break;
+      }
+      case TaskType::gradient_ghost: gradient_ghost(P, t.ci); break;
+      case TaskType::vp_smooth_self:
+      case TaskType::vp_smooth_pair:
+      case TaskType::smooth_ghost:
+        if constexpr (S::smoothing) S::template smoothing_task<Dim>(P, cells_, t);
+        break;
+      case TaskType::flux_self:
+        walk_self<Dim>(cells_, t.ci, 1.0, [&](int a) { P.flux_leaf_self(a); },
+                       [&](int a, int b) { P.flux_leaf_pair(a, b, zero); });
+        break;
+      case TaskType::flux_pair: {
+        const CellPair& pr = pair_of(t);
+        walk_pair<Dim>(cells_, pr.ci, pr.cj, pr.shift, 1.0,
+                       [&](int a, int b) { P.flux_leaf_pair(a, b, pr.shift); });
+        break;
+      }
+      case TaskType::end_flux:
+        if constexpr (S::has_B) P.for_particles(t.ci, [&](int i) { S::template end_flux<Dim>(p_, cfg_, i); });
+        break;
+      case TaskType::kick: kick(t.ci, dt); break;
+      case TaskType::timestep: timestep(t.ci); break;
+      case TaskType::count: break;
+    }
+  }
+
+  // First half kick, drift, and the reset of the density sums (KDK, Eq. 23-24).
+  void drift(int c, double dt) {
+    const Cell& C = cells_.cells[c];
+    const int nc = p_.n_cons;
+    for (int i = C.first; i < C.first + C.count; ++i) {
+      double* u = &p_.cons[i * nc];
+      const double* du = &p_.dcons[i * nc];
+      for (int k = 0; k < nc; ++k) u[k] += 0.5 * dt * du[k];
+      for (int d = 0; d < 3; ++d) p_.v[d][i] = u[C_MOMX + d] / u[C_MASS];
+      for (int d = 0; d < Dim; ++d) p_.x[d][i] += dt * p_.v[d][i];
+      if constexpr (S::has_B) S::template drift<Dim>(p_, cfg_, i, dt);
+      p_.omega[i] = 0;
+      p_.domega_dh[i] = 0;
+    }
+    refresh_cell_bounds(cells_, c, p_, Dim);
+  }
+
+  // Finish h and the volumes, build the predicted primitives of Eq. 26 and reset the gradient sums.
+  void ghost(Passes<Dim, S>& P, int c) {
+    const Cell& C = cells_.cells[c];
+    const int nc = p_.n_cons, np = p_.n_prim, ng = p_.n_grad;
+    const double gamma = cfg_.gamma;
+    for (int i = C.first; i < C.first + C.count; ++i) {
+      P.converge_h(i);
+      const double V = 1.0 / p_.omega[i];
+      p_.volume[i] = V;
+      const double* u = &p_.cons[i * nc];
+      const double* du = &p_.dcons[i * nc];
+      double up[N_CONS_MAX];
+      for (int k = 0; k < nc; ++k) up[k] = u[k] + P.pred_dt * du[k];
+      double* w = &p_.prim[i * np];
+      const double m = up[C_MASS];
+      w[W_RHO] = m / V;
+      double v2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        w[W_VX + d] = up[C_MOMX + d] / m;
+        v2 += w[W_VX + d] * w[W_VX + d];
+      }
+      double emag = 0;
+      if constexpr (S::has_B) emag = S::template predict_field<Dim>(p_, cfg_, i, up, V, w);
+      double eint = (up[C_ENERGY] - 0.5 * m * v2 - emag) / m;
+      eint = std::max(eint, cfg_.u_floor);
+      w[W_P] = (gamma - 1.0) * w[W_RHO] * eint;
+      std::fill(&p_.T[i * 9], &p_.T[i * 9] + 9, 0.0);
+      std::fill(&p_.grad[i * ng * 3], &p_.grad[i * ng * 3] + ng * 3, 0.0);
+      p_.rmax[i] = 0;
+    }
+    // Extrema start at the particle's own value (needs its primitives, so a second loop).
+    for (int i = C.first; i < C.first + C.count; ++i)
+      for (int f = 0; f < ng; ++f) p_.gmin[i * ng + f] = p_.gmax[i * ng + f] = P.gval(i, f);
+    refresh_cell_hmax(c);
+  }
+
+  void refresh_cell_hmax(int c) {
+    // Only hmax: the bounding boxes are read concurrently by neighbouring ghosts.
+    struct Rec {
+      static double go(Cells& cs, int ci, const Particles& p) {
+        Cell& cl = cs.cells[ci];
+        double h = 0;
+        if (cl.leaf())
+          for (int k = cl.first; k < cl.first + cl.count; ++k) h = std::max(h, p.h[k]);
+        else
+          for (int o = 0; o < cl.n_children; ++o) h = std::max(h, go(cs, cl.child_first + o, p));
+        cs.cells[ci].hmax = h;
+        return h;
+      }
+    };
+    Rec::go(cells_, c, p_);
+  }
+
+  void gradient_ghost(Passes<Dim, S>& P, int c) {
+    const Cell& C = cells_.cells[c];
+    const int nc = p_.n_cons;
+    for (int i = C.first; i < C.first + C.count; ++i) {
+      P.finish_gradients(i);
+      if constexpr (S::has_B) S::template gradient_ghost<Dim>(p_, cfg_, i);
+      std::fill(&p_.dcons[i * nc], &p_.dcons[i * nc] + nc, 0.0);
+      p_.vsig[i] = 0;
+      p_.divB[i] = 0;
+      for (int d = 0; d < 3; ++d) p_.gradpsi[i * 3 + d] = 0;
+    }
+  }
+
+  void kick(int c, double dt) {
+    const Cell& C = cells_.cells[c];
+    const int nc = p_.n_cons;
+    for (int i = C.first; i < C.first + C.count; ++i) {
+      double* u = &p_.cons[i * nc];
+      const double* du = &p_.dcons[i * nc];
+      for (int k = 0; k < nc; ++k) u[k] += 0.5 * dt * du[k];
+      if (!(u[C_MASS] > 0))
+        throw std::runtime_error("particle " + std::to_string(p_.id[i]) + " lost all its mass (MFV)");
+      for (int d = 0; d < 3; ++d) p_.v[d][i] = u[C_MOMX + d] / u[C_MASS];
+    }
+  }
+
+  // CFL from the pairwise signal speed (Hopkins 2015, Eq. 31), on the particle's own size.
+  void timestep(int c) {
+    const Cell& C = cells_.cells[c];
+    double dtmin = 1e300;
+    for (int i = C.first; i < C.first + C.count; ++i) {
+      double vs = p_.vsig[i];
+      if constexpr (S::has_B) vs = std::max(vs, 2.0 * p_.ch[i]);
+      if (!(vs > 0)) continue;
+      const double L = std::pow(p_.volume[i], 1.0 / Dim);
+      dtmin = std::min(dtmin, 2.0 * cfg_.cfl * L / vs);
+    }
+    dt_cell_[c] = dtmin;
+  }
+
+  const config::Params& prm_;
+  RunOptions opts_;
+  PhysicsConfig cfg_;
+  Kernel<Dim> K_;
+  Timeline timeline_;
+  Box box_;
+  Particles p_;
+  Cells cells_;
+  std::unique_ptr<tasks::TaskGraph> graph_;
+  std::unique_ptr<tbb::global_control> control_;
+  std::unique_ptr<io::RunOutput> out_;
+  std::vector<double> dt_cell_;
+  std::vector<tasks::TaskRecord> records_;
+  std::vector<long> dump_steps_;
+  std::atomic<bool> h_capped_{false};
+  std::atomic<long> retries_{0};
+  bool serial_ = false, initialised_ = false;
+  int split_size_ = 32, task_size_ = 256;
+  long max_steps_ = 0, steps_ = 0, updates_ = 0, rebuilds_ = 0;
+  double dt_min_ = 0, dt_max_ = 1e30, dt_next_ = 0, dt_last_ = 0, hcap_ = 0, drift_since_rebuild_ = 0;
+  clock::time_point wall_start_ = clock::now();
+};
+
+}  // namespace vpmhd

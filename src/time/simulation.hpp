@@ -1,0 +1,59 @@
+#pragma once
+// The public face of a run: built once from the parameters (dimension and MHD scheme become
+// template arguments here, AthenaK-style), then stepped. Virtual calls happen per step, never
+// inside the pair loops.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/particles.hpp"
+#include "geometry/cells.hpp"
+
+namespace vpmhd {
+namespace config { class Params; }
+namespace tasks { struct TaskRecord; struct Task; }
+namespace io { struct Dataset; }
+
+struct Totals {
+  double mass = 0;
+  std::array<double, 3> momentum{0, 0, 0};
+  double e_kin = 0, e_therm = 0, e_mag = 0;
+  double divb_max = 0, divb_mean = 0;  // of h |div B| / |B|
+  double e_total() const { return e_kin + e_therm + e_mag; }
+};
+
+struct RunOptions {
+  bool quiet = false;          // no per-step progress lines
+  int threads = 0;             // 0 = Runtime.threads
+  std::vector<long> dump_steps;  // --dump-tasks (merged with TaskDump.steps)
+  bool write_output = true;    // snapshots, statistics, logs
+};
+
+class Simulation {
+ public:
+  virtual ~Simulation() = default;
+  virtual void initialise() = 0;   // h, volumes, gradients and fluxes at t = 0
+  virtual bool step() = 0;         // one step; false once time_end or max_steps is reached
+  virtual int run() = 0;           // initialise, step to the end, write the output
+  virtual Totals totals() const = 0;
+  virtual const Particles& particles() const = 0;
+  virtual const Box& box() const = 0;
+  virtual double time() const = 0;
+  virtual long steps_done() const = 0;
+  virtual double dt_last() const = 0;
+  virtual long particle_updates() const = 0;
+  virtual double wall_seconds() const = 0;
+  virtual long riemann_fallbacks() const = 0;  // HLLD -> HLL events
+  virtual long riemann_retries() const = 0;    // first-order retries
+  // The /PartType0 datasets of a snapshot of the current state.
+  virtual std::vector<io::Dataset> export_datasets() const = 0;
+  // Every executed task of the last step run with recording on, and the graph behind them.
+  virtual const std::vector<tasks::TaskRecord>& task_records() const = 0;
+  virtual const std::vector<tasks::Task>& graph_tasks() const = 0;
+  virtual const std::vector<std::pair<int, int>>& graph_edges() const = 0;
+};
+
+std::unique_ptr<Simulation> make_simulation(const config::Params& params, const RunOptions& opts);
+
+}  // namespace vpmhd

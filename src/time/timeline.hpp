@@ -1,0 +1,64 @@
+#pragma once
+// The integer timeline of SWIFT (Schaller et al. 2016) and GIZMO: time between two output times
+// is cut into 2^max_depth ticks; a particle in time bin b takes steps of 2^b ticks, and may only
+// change bin where its current step ends, so every output time is hit exactly.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace vpmhd {
+
+class Timeline {
+ public:
+  static constexpr int max_depth = 56;
+  static constexpr std::int64_t ticks_per_segment = std::int64_t{1} << max_depth;
+
+  Timeline(double t_begin, double t_end, std::vector<double> outputs) : t_begin_(t_begin) {
+    for (double t : outputs)
+      if (t > t_begin && t < t_end) ends_.push_back(t);
+    std::sort(ends_.begin(), ends_.end());
+    ends_.erase(std::unique(ends_.begin(), ends_.end()), ends_.end());
+    ends_.push_back(t_end);
+  }
+
+  bool finished() const { return segment_ >= ends_.size(); }
+  double time() const {
+    if (finished()) return ends_.back();
+    return segment_begin() + static_cast<double>(tick_) * tick_size();
+  }
+  double tick_size() const { return (ends_[segment_] - segment_begin()) / static_cast<double>(ticks_per_segment); }
+
+  // The largest bin whose step fits dt_wanted and starts at the current tick.
+  int bin_for(double dt_wanted) const {
+    int b = 0;
+    if (dt_wanted > 0) {
+      const double ratio = dt_wanted / tick_size();
+      b = ratio >= 1 ? std::min(max_depth, static_cast<int>(std::floor(std::log2(ratio)))) : 0;
+    }
+    while (b > 0 && (tick_ % (std::int64_t{1} << b)) != 0) --b;
+    return b;
+  }
+  double dt_of_bin(int b) const { return static_cast<double>(std::int64_t{1} << b) * tick_size(); }
+
+  // Advance by one step of bin b; returns true when an output time (segment end) is reached.
+  bool advance(int b) {
+    tick_ += std::int64_t{1} << b;
+    if (tick_ >= ticks_per_segment) {
+      tick_ = 0;
+      ++segment_;
+      return true;
+    }
+    return false;
+  }
+  double segment_end_time() const { return ends_[std::min(segment_, ends_.size() - 1)]; }
+
+ private:
+  double segment_begin() const { return segment_ == 0 ? t_begin_ : ends_[segment_ - 1]; }
+  double t_begin_;
+  std::vector<double> ends_;
+  std::size_t segment_ = 0;
+  std::int64_t tick_ = 0;
+};
+
+}  // namespace vpmhd
