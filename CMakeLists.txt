@@ -73,3 +73,7 @@ if(VPMHD_BUILD_TESTS)
   set(PARSE_CATCH_TESTS_ADD_TARGET_IN_TEST_NAME OFF)
   ParseAndAddCatchTests(vpmhd_tests)
 endif()
+
+# The independent 1D finite-volume MHD reference (tests/reference), as a CSV writer for plots.
+add_executable(vpmhd_reference tests/reference/make_reference.cpp)
+target_include_directories(vpmhd_reference PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)

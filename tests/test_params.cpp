@@ -181,7 +181,7 @@ TEST_CASE("errors() lists every problem", "[unit][params]") {
   CHECK_THAT(errs[2], Contains("TimeIntegration.cfl: expected a number, got 'abc'"));
 }
 
-TEST_CASE("--set: overrides, YAML values and malformed forms", "[unit][params]") {
+TEST_CASE("set overrides: YAML values and malformed forms", "[unit][params]") {
   TempDir t;
   const auto path = t.write("params.yml",
                             "Scene:\n  name: sod_1d\nHydro:\n  gamma: 1.4\nTimeIntegration:\n  cfl: 0.2\n");

@@ -9,6 +9,7 @@
 
 #include "core/particles.hpp"
 #include "hydro/config.hpp"
+#include "kernels/kernels.hpp"
 #include "riemann/hllc.hpp"
 #include "riemann/hlld.hpp"
 
@@ -56,6 +57,32 @@ inline void face_basis(const double* n, double* t1, double* t2) {
     t2[1] = n[2] * t1[0] - n[0] * t1[2];
     t2[2] = n[0] * t1[1] - n[1] * t1[0];
   }
+}
+
+// The effective face of Eq. 10, A_ij = V_i psi~_j(x_i) - V_j psi~_i(x_j)
+//   = (V_i^2 W(r,h_i) T_i + V_j^2 W(r,h_j) T_j) (x_j - x_i),
+// written so that swapping i and j negates it bit for bit. Where E is ill-conditioned the
+// SPH-like radial face of GIZMO is used instead.
+template <int Dim>
+inline void face_area(const Particles& p, const Kernel<Dim>& K, int i, int j, const double* dx, double r,
+                      double* A) {
+  const double Vi = p.volume[i], Vj = p.volume[j];
+  const double hi = p.h[i], hj = p.h[j];
+  A[0] = A[1] = A[2] = 0;
+  if ((p.flags[i] | p.flags[j]) & 1) {
+    double w, dwi = 0, dwj = 0, tmp;
+    if (r < hi) K.eval(r, hi, w, dwi, tmp);
+    if (r < hj) K.eval(r, hj, w, dwj, tmp);
+    const double s = (Vi * Vi * std::fabs(dwi) + Vj * Vj * std::fabs(dwj)) / r;
+    for (int d = 0; d < Dim; ++d) A[d] = s * dx[d];
+    return;
+  }
+  const double wi = r < hi ? K.W(r, hi) * Vi * Vi : 0.0;
+  const double wj = r < hj ? K.W(r, hj) * Vj * Vj : 0.0;
+  const double* Ti = &p.T[i * 9];
+  const double* Tj = &p.T[j * 9];
+  for (int a = 0; a < Dim; ++a)
+    for (int b = 0; b < Dim; ++b) A[a] += (wi * Ti[3 * a + b] + wj * Tj[3 * a + b]) * dx[b];
 }
 
 // Reconstructed primitives of particle k at displacement s (from k to the face).

@@ -266,23 +266,8 @@ struct Passes {
     const double hi = p.h[i], hj = p.h[j];
     if (r2 >= hi * hi && r2 >= hj * hj) return;
     const double r = std::sqrt(r2);
-    const double Vi = p.volume[i], Vj = p.volume[j];
-    double Aij[3] = {0, 0, 0};
-    if ((p.flags[i] | p.flags[j]) & 1) {
-      // Ill-conditioned E: the SPH-like radial face GIZMO falls back to.
-      double w, dwi = 0, dwj = 0, tmp;
-      if (r < hi) K.eval(r, hi, w, dwi, tmp);
-      if (r < hj) K.eval(r, hj, w, dwj, tmp);
-      const double s = (Vi * Vi * std::fabs(dwi) + Vj * Vj * std::fabs(dwj)) / r;
-      for (int d = 0; d < Dim; ++d) Aij[d] = s * dx[d];
-    } else {
-      const double wi = r < hi ? K.W(r, hi) * Vi * Vi : 0.0;
-      const double wj = r < hj ? K.W(r, hj) * Vj * Vj : 0.0;
-      const double* Ti = &p.T[i * 9];
-      const double* Tj = &p.T[j * 9];
-      for (int a = 0; a < Dim; ++a)
-        for (int b = 0; b < Dim; ++b) Aij[a] += (wi * Ti[3 * a + b] + wj * Tj[3 * a + b]) * dx[b];
-    }
+    double Aij[3];
+    face_area<Dim>(p, K, i, j, dx, r, Aij);
     double amag2 = 0;
     for (int d = 0; d < Dim; ++d) amag2 += Aij[d] * Aij[d];
     if (!(amag2 > 0)) return;

@@ -9,11 +9,12 @@
 
 #include "core/particles.hpp"
 #include "geometry/cells.hpp"
+#include "io/snapshot.hpp"
 
 namespace vpmhd {
 namespace config { class Params; }
 namespace tasks { struct TaskRecord; struct Task; }
-namespace io { struct Dataset; }
+
 
 struct Totals {
   double mass = 0;

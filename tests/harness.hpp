@@ -1,0 +1,125 @@
+#pragma once
+// Test scaffolding: disordered periodic particle sets, the passes of hydro/passes.hpp run over
+// the cell tree, and brute-force O(N^2) references with the minimum-image convention.
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "app/cli.hpp"
+#include "config/params.hpp"
+#include "geometry/cells.hpp"
+#include "geometry/walk.hpp"
+#include "hydro/passes.hpp"
+#include "mhd/none/scheme.hpp"
+
+namespace vpmhd::test {
+
+// A jittered lattice of n^Dim particles in the unit periodic box, equal masses.
+template <int Dim>
+Particles disordered_set(int n, double jitter, unsigned seed, double n_ngb) {
+  Particles p;
+  std::size_t count = 1;
+  for (int d = 0; d < Dim; ++d) count *= static_cast<std::size_t>(n);
+  p.resize(count);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double dx = 1.0 / n;
+  for (std::size_t k = 0; k < count; ++k) {
+    std::size_t rem = k;
+    for (int d = 0; d < Dim; ++d) {
+      const int c = static_cast<int>(rem % n);
+      rem /= n;
+      double x = (c + 0.5 + jitter * u(rng)) * dx;
+      p.x[d][k] = x - std::floor(x);
+    }
+    p.id[k] = k + 1;
+    p.h[k] = std::pow(n_ngb * std::pow(dx, Dim) / unit_ball_volume<Dim>(), 1.0 / Dim) * (1.0 + 0.1 * u(rng));
+  }
+  return p;
+}
+
+// Runs the density pass and the ghost's h iteration over all cells, serially.
+template <int Dim>
+struct MeshlessSetup {
+  Particles p;
+  Box box;
+  Cells cells;
+  PhysicsConfig cfg;
+  Kernel<Dim> K;
+  std::atomic<bool> capped{false};
+  std::atomic<long> retries{0};
+
+  MeshlessSetup(Particles parts, KernelType kt = KernelType::CubicSpline) : p(std::move(parts)), K(kt) {
+    box.dim = Dim;
+    cfg.kernel = kt;
+    cfg.n_ngb = default_neighbours<Dim>();
+    cfg.h_tol = 1e-8;
+    double hmax = 0;
+    for (std::size_t i = 0; i < p.n; ++i) hmax = std::max(hmax, p.h[i]);
+    cells = build_cells(p, box, 1.15 * hmax, 64, 8);
+  }
+  Passes<Dim, mhd::None> passes() {
+    double w = 1e300;
+    for (int d = 0; d < Dim; ++d) w = std::min(w, cells.width[d]);
+    return Passes<Dim, mhd::None>{p, cells, K, cfg, 0.0, w, &capped, &retries};
+  }
+  template <class Self, class Pair>
+  void all_tasks(Self&& self_leaf, Pair&& pair_leaf) {
+    static constexpr std::array<double, 3> zero{0, 0, 0};
+    for (int c = 0; c < cells.n_top; ++c)
+      walk_self<Dim>(cells, c, 1.0, [&](int a) { self_leaf(a); }, [&](int a, int b) { pair_leaf(a, b, zero); });
+    for (const auto& pr : cells.pairs)
+      walk_pair<Dim>(cells, pr.ci, pr.cj, pr.shift, 1.0, [&](int a, int b) { pair_leaf(a, b, pr.shift); });
+  }
+  void density_and_h() {
+    auto P = passes();
+    std::fill(p.omega.begin(), p.omega.end(), 0.0);
+    std::fill(p.domega_dh.begin(), p.domega_dh.end(), 0.0);
+    all_tasks([&](int a) { P.density_leaf_self(a); },
+              [&](int a, int b, const std::array<double, 3>& s) { P.density_leaf_pair(a, b, s); });
+    for (std::size_t i = 0; i < p.n; ++i) {
+      P.converge_h(static_cast<int>(i));
+      p.volume[i] = 1.0 / p.omega[i];
+    }
+    for (int c = 0; c < cells.n_top; ++c) refresh_cell_bounds(cells, c, p, Dim);
+  }
+  // Minimum-image displacement x_j - x_i in the unit box.
+  std::array<double, 3> disp(std::size_t i, std::size_t j) const {
+    std::array<double, 3> d{0, 0, 0};
+    for (int k = 0; k < Dim; ++k) {
+      d[k] = p.x[k][j] - p.x[k][i];
+      d[k] -= std::round(d[k]);
+    }
+    return d;
+  }
+};
+
+// Writes a YAML parameter file into a fresh temporary directory and loads it like the CLI does.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    static int counter = 0;
+    path = std::filesystem::temp_directory_path() /
+           ("vpmhd_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    const auto f = path / name;
+    std::ofstream(f) << text;
+    return f.string();
+  }
+};
+
+inline config::Params scene_params(const std::string& scene, std::vector<std::string> sets) {
+  return app::load_params("", std::move(sets), scene);
+}
+
+}  // namespace vpmhd::test

@@ -1,0 +1,144 @@
+// Godunov hydro on the task graph: conservation, Sod against the exact solution with its
+// convergence order, thread-count independence, and rejection of bad parameters.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <sstream>
+
+#include "harness.hpp"
+#include "reference/exact_euler.hpp"
+#include "time/simulation.hpp"
+
+using namespace vpmhd;
+
+namespace {
+
+std::unique_ptr<Simulation> quiet_sim(const std::string& scene, std::vector<std::string> sets) {
+  sets.push_back("Statistics.progress=false");
+  RunOptions o;
+  o.quiet = true;
+  o.write_output = false;
+  static std::vector<config::Params> keep;  // Simulation keeps a reference to its parameters
+  keep.push_back(test::scene_params(scene, sets));
+  return make_simulation(keep.back(), o);
+}
+
+struct Drift {
+  double mass, mom, energy;
+};
+
+Drift conservation_run(int dim, const std::string& scheme, int res, int steps) {
+  auto sim = quiet_sim("uniform", {"Scene.dimension=" + std::to_string(dim), "Scene.resolution=" + std::to_string(res),
+                                   "Hydro.scheme=" + scheme, "Scene.perturbation=0.3",
+                                   "TimeIntegration.max_steps=" + std::to_string(steps)});
+  sim->initialise();
+  const Totals t0 = sim->totals();
+  double pscale = 0;  // momentum scale: sum of |m v|
+  {
+    const auto& p = sim->particles();
+    for (std::size_t i = 0; i < p.n; ++i)
+      for (int d = 0; d < 3; ++d) pscale += std::fabs(p.cons[i * p.n_cons + C_MOMX + d]);
+  }
+  while (sim->step()) {
+  }
+  REQUIRE(sim->steps_done() == steps);
+  const Totals t1 = sim->totals();
+  double dp = 0;
+  for (int d = 0; d < 3; ++d) dp = std::max(dp, std::fabs(t1.momentum[d] - t0.momentum[d]));
+  return {std::fabs(t1.mass - t0.mass) / t0.mass, dp / pscale, std::fabs(t1.e_total() - t0.e_total()) / t0.e_total()};
+}
+
+double sod_l1(int res) {
+  auto sim = quiet_sim("sod_1d", {"Scene.resolution=" + std::to_string(res)});
+  while (sim->step()) {
+  }
+  REQUIRE(sim->time() == Approx(0.2).epsilon(1e-15));
+  const reference::ExactRiemann ex(1.0, 0.0, 1.0, 0.125, 0.0, 0.1, 1.4);
+  const auto ds = sim->export_datasets();
+  const auto& X = ds[0];  // Coordinates
+  const auto& R = ds[3];  // Density
+  REQUIRE(X.name == "Coordinates");
+  REQUIRE(R.name == "Density");
+  double l1 = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < X.rows; ++i) {
+    const double x = X.f[3 * i];
+    if (x < 0.5 || x > 1.5) continue;
+    l1 += std::fabs(R.f[i] - ex.rho((x - 1.0) / 0.2));
+    ++n;
+  }
+  return l1 / n;
+}
+
+}  // namespace
+
+TEST_CASE("mass, momentum and energy are conserved to round-off over 50 steps", "[regression][hydro]") {
+  for (int dim : {2, 3})
+    for (const char* scheme : {"mfm", "mfv"}) {
+      const Drift d = conservation_run(dim, scheme, dim == 2 ? 24 : 10, 50);
+      INFO(dim << "D " << scheme << ": mass " << d.mass << ", momentum " << d.mom << ", energy " << d.energy);
+      // Pairwise antisymmetric fluxes: only summation round-off, ~N * 1e-16 relative.
+      CHECK(d.mass < 1e-13);
+      CHECK(d.mom < 1e-13);
+      CHECK(d.energy < 1e-13);
+    }
+}
+
+TEST_CASE("sod_1d: L1(rho) against the exact solution, and its convergence", "[validation][hydro]") {
+  const double e1 = sod_l1(100), e2 = sod_l1(200), e3 = sod_l1(400);
+  const double order = std::log2(e1 / e3) / 2.0;
+  INFO("L1(rho) at 100/200/400: " << e1 << " " << e2 << " " << e3 << ", order " << order);
+  WARN("sod_1d L1(rho) at 100/200/400 particles per unit length: " << e1 << " " << e2 << " " << e3
+                                                                     << ", measured order " << order);
+  // Shock-capturing schemes converge at first order in L1 on discontinuous solutions; the
+  // bounds leave ~30% room over the measured errors (see docs/accuracy.md).
+  CHECK(e3 < 0.008);
+  CHECK(e2 < e1);
+  CHECK(e3 < e2);
+  CHECK(order > 0.6);
+}
+
+TEST_CASE("1 and 2 threads agree after 20 steps", "[regression][tasks]") {
+  auto run = [](int threads) {
+    auto sim = quiet_sim("gresho_2d", {"Scene.resolution=48", "TimeIntegration.max_steps=20",
+                                       "Runtime.threads=" + std::to_string(threads), "Runtime.task_size=64"});
+    while (sim->step()) {
+    }
+    return sim->export_datasets();
+  };
+  const auto a = run(1), b = run(2);
+  double worst = 0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    for (std::size_t i = 0; i < a[k].f.size(); ++i)
+      worst = std::max(worst, std::fabs(a[k].f[i] - b[k].f[i]) / std::max(1.0, std::fabs(a[k].f[i])));
+  INFO("largest relative difference " << worst);
+  // Conflict chains fix the summation order, so the runs are bitwise identical; 1e-10 is the
+  // issue's bound.
+  CHECK(worst <= 1e-10);
+  CHECK(worst == 0.0);
+}
+
+TEST_CASE("bad parameters exit with status 2 and name the key", "[unit][cli]") {
+  test::TempDir dir;
+  auto run = [&](const std::string& yaml, std::string& err_text) {
+    const std::string f = dir.write("p.yml", yaml);
+    std::ostringstream out, err;
+    const int rc = app::main_with_args({"check", f}, out, err);
+    err_text = err.str();
+    return rc;
+  };
+  std::string e;
+  CHECK(run("Scene:\n  name: sod_1d\nHydro:\n  shceme: mfm\n", e) == 2);
+  CHECK_THAT(e, Catch::Contains("Hydro.shceme") && Catch::Contains("p.yml:4"));
+  CHECK(run("Scene:\n  name: sod_1d\nTimeIntegration:\n  cfl: fast\n", e) == 2);
+  CHECK_THAT(e, Catch::Contains("TimeIntegration.cfl"));
+  CHECK(run("Scene:\n  name: sod_1d\nTimeIntegration:\n  cfl: 7\n", e) == 2);
+  CHECK_THAT(e, Catch::Contains("TimeIntegration.cfl") && Catch::Contains("range"));
+  CHECK(run("Scene:\n  name: sod_1d\nHydro:\n  scheme: sph\n", e) == 2);
+  CHECK_THAT(e, Catch::Contains("mfm, mfv"));
+  CHECK(run("Scene:\n  name: sod_1d\n", e) == 0);
+  std::ostringstream out, err;
+  CHECK(app::main_with_args({"run", (dir.path / "missing.yml").string()}, out, err) == 2);
+  CHECK_THAT(err.str(), Catch::Contains("missing.yml"));
+}

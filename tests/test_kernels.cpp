@@ -1,0 +1,161 @@
+// Kernel normalisation, h from Eq. 13, and the Eq. 9 gradients on disordered particle sets.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include "harness.hpp"
+
+using namespace vpmhd;
+
+namespace {
+// Integral of W over its support by the midpoint rule in r with the d-sphere surface factor.
+template <int Dim>
+double kernel_integral(KernelType t) {
+  const Kernel<Dim> K(t);
+  const int n = 200000;
+  double s = 0;
+  for (int k = 0; k < n; ++k) {
+    const double r = (k + 0.5) / n;
+    const double area = Dim == 1 ? 2.0 : Dim == 2 ? 2.0 * std::numbers::pi * r : 4.0 * std::numbers::pi * r * r;
+    s += K.W(r, 1.0) * area / n;
+  }
+  return s;
+}
+}  // namespace
+
+TEST_CASE("kernels integrate to one in 1D, 2D and 3D", "[unit][kernels]") {
+  // Midpoint rule with 2e5 intervals on a C^1+ function: error far below 1e-8.
+  for (auto t : {KernelType::CubicSpline, KernelType::WendlandC2, KernelType::WendlandC4}) {
+    CHECK(kernel_integral<1>(t) == Approx(1.0).epsilon(1e-8));
+    CHECK(kernel_integral<2>(t) == Approx(1.0).epsilon(1e-8));
+    CHECK(kernel_integral<3>(t) == Approx(1.0).epsilon(1e-8));
+  }
+}
+
+TEST_CASE("kernel derivatives match finite differences", "[unit][kernels]") {
+  const Kernel<3> K(KernelType::WendlandC4);
+  for (double r : {0.1, 0.37, 0.6, 0.9}) {
+    double w, dwr, dwh;
+    K.eval(r, 1.3, w, dwr, dwh);
+    const double e = 1e-6;
+    // Central differences: truncation ~ e^2 |W'''| ~ 1e-12, far below the 1e-6 relative bound.
+    CHECK(dwr == Approx((K.W(r + e, 1.3) - K.W(r - e, 1.3)) / (2 * e)).epsilon(1e-6));
+    CHECK(dwh == Approx((K.W(r, 1.3 + e) - K.W(r, 1.3 - e)) / (2 * e)).epsilon(1e-6));
+  }
+}
+
+template <int Dim>
+static void check_h_iteration(int n) {
+  auto parts = test::disordered_set<Dim>(n, 0.4, 7, default_neighbours<Dim>());
+  test::MeshlessSetup<Dim> s(std::move(parts));
+  s.density_and_h();
+  const double N = default_neighbours<Dim>();
+  double worst = 0;
+  for (std::size_t i = 0; i < s.p.n; ++i) {
+    const double neff = unit_ball_volume<Dim>() * std::pow(s.p.h[i], Dim) * s.p.omega[i];
+    worst = std::max(worst, std::fabs(neff - N) / N);
+  }
+  INFO("dimension " << Dim << ": worst relative N_NGB error " << worst);
+  CHECK(worst <= s.cfg.h_tol);
+  // The task-style sums equal a brute-force O(N^2) sum over minimum images (pairs vs reference).
+  const Kernel<Dim> K;
+  double worst_omega = 0;
+  for (std::size_t i = 0; i < s.p.n; i += 7) {
+    double om = 0;
+    for (std::size_t j = 0; j < s.p.n; ++j) {
+      const auto d = s.disp(i, j);
+      om += K.W(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), s.p.h[i]);
+    }
+    worst_omega = std::max(worst_omega, std::fabs(om - s.p.omega[i]) / om);
+  }
+  // Same terms summed in another order: round-off only.
+  CHECK(worst_omega < 1e-12);
+}
+
+TEST_CASE("h iteration reaches N_NGB on a disordered set", "[unit][kernels]") {
+  check_h_iteration<1>(64);
+  check_h_iteration<2>(24);
+  check_h_iteration<3>(12);
+}
+
+template <int Dim>
+static void check_linear_gradients(int n) {
+  auto parts = test::disordered_set<Dim>(n, 0.45, 11, default_neighbours<Dim>());
+  test::MeshlessSetup<Dim> s(std::move(parts));
+  s.density_and_h();
+  Particles& p = s.p;
+  p.n_prim = N_PRIM_HYDRO;
+  p.n_grad = N_PRIM_HYDRO;
+  p.prim.assign(p.n * p.n_prim, 0.0);
+  p.grad.assign(p.n * p.n_grad * 3, 0.0);
+  p.gmin.assign(p.n * p.n_grad, 0.0);
+  p.gmax.assign(p.n * p.n_grad, 0.0);
+  // A linear field per primitive slot, f = a + g.x, evaluated on the particle's own position.
+  const double g[N_PRIM_HYDRO][3] = {{1.5, -2.0, 0.7}, {0.3, 0.9, -1.1}, {-0.4, 0.2, 2.5}, {2.0, 1.0, 0.5}, {-3.0, 0.1, 0.2}};
+  for (std::size_t i = 0; i < p.n; ++i)
+    for (int f = 0; f < N_PRIM_HYDRO; ++f) {
+      double v = 1.0 + f;
+      for (int d = 0; d < Dim; ++d) v += g[f][d] * p.x[d][i];
+      p.prim[i * p.n_prim + f] = v;
+    }
+  s.cfg.beta = 0;  // the limiter is off: we test the operator of Eq. 9 itself
+  auto P = s.passes();
+  std::fill(p.T.begin(), p.T.end(), 0.0);
+  std::fill(p.rmax.begin(), p.rmax.end(), 0.0);
+  s.all_tasks([&](int a) { P.gradient_leaf_self(a); },
+              [&](int a, int b, const std::array<double, 3>& sh) { P.gradient_leaf_pair(a, b, sh); });
+  for (std::size_t i = 0; i < p.n; ++i) P.finish_gradients(static_cast<int>(i));
+  // Particles whose kernel crosses the periodic boundary see the jump of the non-periodic
+  // linear field; test the interior ones.
+  double worst = 0;
+  int tested = 0;
+  for (std::size_t i = 0; i < p.n; ++i) {
+    bool interior = true;
+    for (int d = 0; d < Dim; ++d) interior = interior && p.x[d][i] > p.h[i] && p.x[d][i] < 1 - p.h[i];
+    if (!interior) continue;
+    ++tested;
+    for (int f = 0; f < N_PRIM_HYDRO; ++f)
+      for (int d = 0; d < Dim; ++d) worst = std::max(worst, std::fabs(p.grad[(i * p.n_grad + f) * 3 + d] - g[f][d]));
+  }
+  INFO("dimension " << Dim << ": " << tested << " interior particles, worst gradient error " << worst);
+  REQUIRE(tested > 10);
+  // Eq. 9 is exact for linear fields; a few hundred terms of O(1) values: round-off ~1e-13.
+  CHECK(worst < 1e-11);
+}
+
+TEST_CASE("Eq. 9 gradients of linear fields are exact on disordered sets", "[unit][kernels]") {
+  check_linear_gradients<1>(64);
+  check_linear_gradients<2>(24);
+  check_linear_gradients<3>(12);
+}
+
+TEST_CASE("effective faces are antisymmetric bit for bit", "[unit][kernels]") {
+  auto parts = test::disordered_set<3>(10, 0.45, 3, default_neighbours<3>());
+  test::MeshlessSetup<3> s(std::move(parts));
+  s.density_and_h();
+  Particles& p = s.p;
+  auto P = s.passes();
+  p.prim.assign(p.n * p.n_prim, 1.0);
+  std::fill(p.T.begin(), p.T.end(), 0.0);
+  s.all_tasks([&](int a) { P.gradient_leaf_self(a); },
+              [&](int a, int b, const std::array<double, 3>& sh) { P.gradient_leaf_pair(a, b, sh); });
+  for (std::size_t i = 0; i < p.n; ++i) P.finish_gradients(static_cast<int>(i));
+  const Kernel<3> K;
+  long faces = 0, mismatches = 0;
+  for (std::size_t i = 0; i < p.n; ++i)
+    for (std::size_t j = 0; j < p.n; ++j) {
+      if (i == j) continue;
+      const auto dij = s.disp(i, j);
+      const double r = std::sqrt(dij[0] * dij[0] + dij[1] * dij[1] + dij[2] * dij[2]);
+      if (r >= std::max(p.h[i], p.h[j])) continue;
+      double Aij[3], Aji[3];
+      face_area<3>(p, K, static_cast<int>(i), static_cast<int>(j), dij.data(), r, Aij);
+      const std::array<double, 3> dji{-dij[0], -dij[1], -dij[2]};
+      face_area<3>(p, K, static_cast<int>(j), static_cast<int>(i), dji.data(), r, Aji);
+      ++faces;
+      for (int d = 0; d < 3; ++d) mismatches += (Aij[d] != -Aji[d]);
+    }
+  INFO(faces << " faces");
+  REQUIRE(faces > 1000);
+  CHECK(mismatches == 0);
+}
