@@ -107,6 +107,43 @@ InitialConditions uniform(const config::Params& prm) {
   return ic;
 }
 
+InitialConditions brio_wu(const config::Params& prm, int dim) {
+  // Brio & Wu (1988) as in the paper's Sec. 4.1: periodic (0,4) [x (0,0.25) in 2D], a uniform
+  // lattice with masses proportional to density, gamma = 2, discontinuities at x = 2 and at the
+  // periodic seam x = 0 = 4. A_z = 0.75 y - |x - 2| + 2 (the paper's gauge, up to a constant).
+  InitialConditions ic;
+  ic.box.dim = dim;
+  const int res = static_cast<int>(prm.get_int("Scene.resolution"));
+  const int nx = 4 * res, ny = dim > 1 ? std::max(2, static_cast<int>(std::lround(0.25 * res))) : 1;
+  ic.box.L = {4.0, dim > 1 ? ny / static_cast<double>(res) : 1.0, 1.0};
+  const double cell = 1.0 / res;
+  const double vol = dim > 1 ? cell * cell : cell;
+  lattice(dim, {nx, ny, 1}, {0, 0, 0}, ic.box.L, [&](const std::array<double, 3>& x) {
+    const bool left = x[0] < 2.0;
+    const double rho = left ? 1.0 : 0.125, P = left ? 1.0 : 0.1, By = left ? 1.0 : -1.0;
+    const double Az = 0.75 * x[1] - std::fabs(x[0] - 2.0) + 2.0;
+    ic.add(x, rho * vol, rho, P, {0, 0, 0}, {0.75, By, 0}, {0, 0, Az});
+  });
+  ic.B0 = {0.75, 0, 0};
+  return ic;
+}
+
+InitialConditions orszag_tang_2d(const config::Params& prm) {
+  // Orszag & Tang (1979) in the paper's Sec. 4.2 units (magnetic pressure B^2/2).
+  InitialConditions ic;
+  ic.box.dim = 2;
+  ic.box.L = {1, 1, 1};
+  const int n = static_cast<int>(prm.get_int("Scene.resolution"));
+  const double rho = 25.0 / (36.0 * pi), P = 5.0 / (12.0 * pi), b0 = 1.0 / std::sqrt(4.0 * pi);
+  const double m = rho / (static_cast<double>(n) * n);
+  lattice(2, {n, n, 1}, {0, 0, 0}, {1, 1, 1}, [&](const std::array<double, 3>& x) {
+    const double Az = (2.0 * std::cos(2 * pi * x[1]) + std::cos(4 * pi * x[0])) / (8.0 * std::pow(pi, 1.5));
+    ic.add(x, m, rho, P, {-std::sin(2 * pi * x[1]), std::sin(2 * pi * x[0]), 0},
+           {-b0 * std::sin(2 * pi * x[1]), b0 * std::sin(4 * pi * x[0]), 0}, {0, 0, Az});
+  });
+  return ic;
+}
+
 InitialConditions from_file(const config::Params& prm) {
   const std::string path = prm.get_string("Scene.ic_file");
   const io::Snapshot s = io::read_snapshot(path);
@@ -145,6 +182,16 @@ const std::vector<SceneInfo>& scene_list() {
       {"gresho_2d", 2, "Gresho-Chan vortex in the unit box, t=1",
        {{"Scene.resolution", "64"}, {"Hydro.gamma", "1.6666666666666667"}, {"TimeIntegration.time_end", "1.0"},
         {"Snapshots.directory", "\"output/gresho_2d\""}, {"Snapshots.times", "[0.5, 1.0]"}}},
+      {"brio_wu", 2, "Brio-Wu shock tube, the paper's Sec. 4.1: (0,4)x(0,0.25), 896x56, gamma 2, t=0.2",
+       {{"Scene.resolution", "224"}, {"Hydro.gamma", "2.0"}, {"MHD.scheme", "direct"},
+        {"TimeIntegration.time_end", "0.2"}, {"Snapshots.directory", "\"output/brio_wu\""}}},
+      {"brio_wu_1d", 1, "Brio-Wu shock tube in 1D on (0,4), t=0.2",
+       {{"Scene.resolution", "224"}, {"Hydro.gamma", "2.0"}, {"MHD.scheme", "direct"},
+        {"TimeIntegration.time_end", "0.2"}, {"Snapshots.directory", "\"output/brio_wu_1d\""}}},
+      {"orszag_tang_2d", 2, "Orszag-Tang vortex, the paper's Sec. 4.2, 256^2, to t=4",
+       {{"Scene.resolution", "256"}, {"Hydro.gamma", "1.6666666666666667"}, {"MHD.scheme", "direct"},
+        {"TimeIntegration.time_end", "4.0"}, {"Snapshots.times", "[0.2, 0.5, 1.0, 1.5, 2.0, 4.0]"},
+        {"Snapshots.directory", "\"output/orszag_tang_2d\""}}},
       {"uniform", 0, "perturbed uniform periodic box (conservation and determinism checks)",
        {{"Scene.resolution", "16"}, {"Scene.perturbation", "0.1"}, {"TimeIntegration.time_end", "1.0"},
         {"Snapshots.directory", "\"output/uniform\""}}},
@@ -167,6 +214,9 @@ InitialConditions make_scene(const config::Params& prm) {
   if (name == "sod_1d") return sod_1d(prm);
   if (name == "gresho_2d") return gresho_2d(prm);
   if (name == "uniform") return uniform(prm);
+  if (name == "brio_wu") return brio_wu(prm, 2);
+  if (name == "brio_wu_1d") return brio_wu(prm, 1);
+  if (name == "orszag_tang_2d") return orszag_tang_2d(prm);
   if (name == "ic_file") return from_file(prm);
   scene_info(name);  // throws naming the allowed scenes
   throw config::ParamError("Scene.name=" + name + ": scene is listed but has no generator yet");

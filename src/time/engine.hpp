@@ -452,8 +452,8 @@ class Engine final : public Simulation {
     const Cell& C = cells_.cells[c];
     double dtmin = 1e300;
     for (int i = C.first; i < C.first + C.count; ++i) {
-      double vs = p_.vsig[i];
-      if constexpr (S::has_B) vs = std::max(vs, 2.0 * p_.ch[i]);
+      const double vs = p_.vsig[i];
+      if constexpr (S::has_B) p_.ch[i] = cfg_.ch_factor * vs;  // Sec. 3.1: c_h,i = v_sig,i^max / 2
       if (!(vs > 0)) continue;
       const double L = std::pow(p_.volume[i], 1.0 / Dim);
       dtmin = std::min(dtmin, 2.0 * cfg_.cfl * L / vs);

@@ -1,0 +1,211 @@
+#!/usr/bin/python3
+"""orszag_tang_2d: maps of rho, P and |B|^2/2 for each run (row) at the requested times (the
+paper's Figures 2, 3 and 5), the central vortex pressure and the point-symmetry error.
+
+    /usr/bin/python3 examples/orszag_tang_2d/plot.py OUTPUT_DIR [OUTPUT_DIR2 ...]
+        [--labels a,b] [--times 0.5,1.0] [--fields rho,P,B2] [--out PNG]
+
+Each requested time uses the run's snapshot nearest to it. Maps are drawn with tripcolor on
+the particle positions; colour scales are shared down each column, so runs compare directly.
+
+Prints, for each run and (snapshot) time t,
+    P_center[label,t] = ...  mean gas pressure of the particles within r < 0.03 of (0.5, 0.5)
+                             (the paper's "central vortex pressure": Athena gives ~0.68 at t=1)
+    sym[label,t] = ...       point-symmetry error: the density binned (bin mean) on a 128^2
+                             grid g, mean |g - rot180(g)| / mean g over bins filled in both
+and writes them to orszag_tang_errors.json next to the PNG.
+"""
+
+import argparse
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.tri as mtri  # noqa: E402
+import numpy as np  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "common"))
+import vpmhd_snap  # noqa: E402
+
+CENTER = (0.5, 0.5)
+R_CENTER = 0.03
+SYM_GRID = 128
+GAMMA = 5.0 / 3.0
+FIELD_TEX = {"rho": r"$\rho$", "P": r"$P_{\rm gas}$", "B2": r"$|B|^2/2$"}
+
+
+def run_label(snap, directory):
+    """e.g. 'vp-MFM' from the snapshot's parameters (the directory name when there are none)."""
+    hydro = snap["params"].get("Hydro:scheme", "")
+    mhd = snap["params"].get("MHD:scheme", "")
+    if not hydro and not mhd:
+        return os.path.basename(os.path.normpath(directory))
+    return "-".join(p for p in (mhd if mhd != "none" else "", hydro.upper()) if p)
+
+
+def unique_labels(labels, dirs):
+    return [f"{lab} ({os.path.basename(os.path.normpath(d))})" if labels.count(lab) > 1 else lab
+            for lab, d in zip(labels, dirs)]
+
+
+def gamma_of(snap):
+    try:
+        return float(snap["params"]["Hydro:gamma"])
+    except (KeyError, ValueError):
+        return GAMMA
+
+
+def snapshot_times(files):
+    return np.array([vpmhd_snap.load(f, fields=[])["Time"] for f in files])
+
+
+def fields_of(snap):
+    """Positions (wrapped into the box) and the mapped fields."""
+    box = np.asarray(snap["BoxSize"], dtype=float)
+    pos = snap["Coordinates"][:, :2] % box[:2]
+    rho = snap["Density"]
+    if "Pressure" in snap:
+        P = snap["Pressure"]
+    else:
+        P = (gamma_of(snap) - 1.0) * rho * snap["InternalEnergy"]
+    B = snap["MagneticField"] if "MagneticField" in snap else np.zeros((len(rho), 3))
+    return pos, box[:2], {"rho": rho, "P": P, "B2": 0.5 * np.sum(B * B, axis=1)}
+
+
+def central_pressure(pos, box, P):
+    d = pos - np.array(CENTER)
+    d = (d + 0.5 * box) % box - 0.5 * box  # nearest image
+    sel = np.hypot(d[:, 0], d[:, 1]) < R_CENTER
+    return (float(np.mean(P[sel])) if np.any(sel) else float("nan")), int(np.count_nonzero(sel))
+
+
+def symmetry_error(pos, box, rho, n=SYM_GRID):
+    """mean |g - rot180(g)| / mean g of the bin-mean density on an n x n grid."""
+    ix = np.clip((pos[:, 0] / box[0] * n).astype(int), 0, n - 1)
+    iy = np.clip((pos[:, 1] / box[1] * n).astype(int), 0, n - 1)
+    flat = ix * n + iy
+    cnt = np.bincount(flat, minlength=n * n).astype(float)
+    tot = np.bincount(flat, weights=rho, minlength=n * n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        g = (tot / cnt).reshape(n, n)
+    r = g[::-1, ::-1]
+    ok = np.isfinite(g) & np.isfinite(r)
+    if not np.any(ok):
+        return float("nan")
+    return float(np.mean(np.abs(g[ok] - r[ok])) / np.mean(g[ok]))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("output_dirs", nargs="+", metavar="OUTPUT_DIR")
+    ap.add_argument("--labels", help="comma-separated run labels (default: from the parameters)")
+    ap.add_argument("--times", default="0.5,1.0", help="comma-separated times (default 0.5,1.0)")
+    ap.add_argument("--fields", default="rho,P,B2",
+                    help="comma-separated columns out of rho,P,B2 (default all three)")
+    ap.add_argument("--cmap", default="viridis", help="matplotlib colour map")
+    ap.add_argument("--out", help="PNG to write (default OUTPUT_DIR/orszag_tang_2d.png)")
+    ap.add_argument("--basename", default="snapshot", help="snapshot base name")
+    args = ap.parse_args(argv)
+
+    times = [float(t) for t in args.times.split(",") if t.strip()]
+    fields = [f.strip() for f in args.fields.split(",") if f.strip()]
+    bad = [f for f in fields if f not in FIELD_TEX]
+    if bad or not fields or not times:
+        print(f"bad --fields {args.fields!r} (allowed rho,P,B2) or --times {args.times!r}",
+              file=sys.stderr)
+        return 2
+    labels = args.labels.split(",") if args.labels else None
+    if labels is not None and len(labels) != len(args.output_dirs):
+        print(f"--labels has {len(labels)} names for {len(args.output_dirs)} runs",
+              file=sys.stderr)
+        return 2
+
+    # Load the snapshot nearest each requested time for every run.
+    runs = []
+    for d in args.output_dirs:
+        files = vpmhd_snap.snapshots(d, args.basename)
+        if not files:
+            print(f"{d}: no {args.basename}_NNNN.hdf5 snapshots", file=sys.stderr)
+            return 1
+        tsnap = snapshot_times(files)
+        picks = []
+        for t in times:
+            k = int(np.argmin(np.abs(tsnap - t)))
+            if abs(tsnap[k] - t) > 1e-3 * max(1.0, abs(t)):
+                print(f"# {d}: no snapshot at t = {t:g}; using t = {tsnap[k]:g}", file=sys.stderr)
+            picks.append(vpmhd_snap.load(files[k]))
+        runs.append((d, picks))
+    if labels is None:
+        labels = unique_labels([run_label(p[0], d) for d, p in runs], args.output_dirs)
+
+    # Numbers, and the data for the maps.
+    results = {}
+    maps = []  # [run][time] -> (triangulation, {field: values}, time)
+    for (d, picks), label in zip(runs, labels):
+        results[label] = {}
+        row = []
+        for s in picks:
+            t = s["Time"]
+            pos, box, q = fields_of(s)
+            pc, npc = central_pressure(pos, box, q["P"])
+            sym = symmetry_error(pos, box, q["rho"])
+            key = f"{t:.4g}"
+            results[label][key] = {"time": t, "P_center": pc, "n_center": npc, "sym": sym,
+                                   "N": int(len(pos)), "snapshot": s["path"],
+                                   "rho_max": float(np.max(q["rho"])),
+                                   "B2_max": float(np.max(q["B2"]))}
+            print(f"P_center[{label},{key}] = {pc:.6g}")
+            print(f"sym[{label},{key}] = {sym:.6e}")
+            row.append((mtri.Triangulation(pos[:, 0], pos[:, 1]), q, t, box))
+        maps.append(row)
+
+    # Colour scales shared down each (time, field) column.
+    ncol = len(times) * len(fields)
+    nrow = len(runs)
+    lims = {}
+    for j in range(len(times)):
+        for f in fields:
+            vals = np.concatenate([maps[i][j][1][f] for i in range(nrow)])
+            lims[(j, f)] = (float(np.min(vals)), float(np.max(vals)))
+
+    size = 2.6
+    fig, axes = plt.subplots(nrow, ncol, figsize=(size * ncol + 0.4, size * nrow + 1.0),
+                             squeeze=False)
+    for i in range(nrow):
+        for j in range(len(times)):
+            tri, q, t, box = maps[i][j]
+            for m, f in enumerate(fields):
+                ax = axes[i, j * len(fields) + m]
+                vmin, vmax = lims[(j, f)]
+                pc = ax.tripcolor(tri, q[f], shading="gouraud", cmap=args.cmap,
+                                  vmin=vmin, vmax=vmax, rasterized=True)
+                ax.set_xlim(0, box[0])
+                ax.set_ylim(0, box[1])
+                ax.set_aspect("equal")
+                ax.set_xticks([])
+                ax.set_yticks([])
+                ax.set_title(f"{FIELD_TEX[f]}  t = {t:.3g}", fontsize=9)
+                if m == 0 and j == 0:
+                    ax.set_ylabel(labels[i], fontsize=10)
+                if i == nrow - 1:
+                    cb = fig.colorbar(pc, ax=axes[:, j * len(fields) + m], orientation="horizontal",
+                                      fraction=0.9 / (nrow + 2), pad=0.02, aspect=18)
+                    cb.ax.tick_params(labelsize=7)
+    fig.suptitle("Orszag-Tang vortex (2D)")
+    out = args.out or os.path.join(args.output_dirs[0], "orszag_tang_2d.png")
+    fig.savefig(out, dpi=110)
+    print(f"wrote {out}")
+    jpath = os.path.join(os.path.dirname(os.path.abspath(out)), "orszag_tang_errors.json")
+    with open(jpath, "w") as fh:
+        json.dump({"r_center": R_CENTER, "sym_grid": SYM_GRID, "runs": results}, fh, indent=2)
+    print(f"wrote {jpath}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,179 @@
+#pragma once
+// MHD.scheme: direct — GIZMO's meshless MHD (Hopkins & Raives 2016, MNRAS 455, 51): V B evolved
+// by the HLLD face fluxes, with the Powell 8-wave source and Dedner cleaning of the paper's
+// Eq. 3 as face-integrated in Eq. 14-16, the cleaning speed of Eq. 17 and tau_i = L_i/(c_r c_h,i).
+#include <atomic>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "core/particles.hpp"
+#include "hydro/config.hpp"
+#include "io/snapshot.hpp"
+#include "riemann/hlld.hpp"
+#include "scenes/scenes.hpp"
+
+namespace vpmhd::mhd {
+
+// The face physics shared by every scheme that carries a magnetic field.
+struct FieldFaces {
+  static constexpr bool has_B = true;
+
+  static std::atomic<long>& fallbacks() {
+    static std::atomic<long> n{0};
+    return n;
+  }
+  static void count_fallback(bool fell_back) {
+    if (fell_back) fallbacks().fetch_add(1, std::memory_order_relaxed);
+  }
+  static long fallback_count() { return fallbacks().load(); }
+
+  // Upper bound of the fast magnetosonic speed over directions, for the signal speed.
+  static double fast_speed_max(const double* q, double gamma) {
+    const double b2 = q[W_BX] * q[W_BX] + q[W_BY] * q[W_BY] + q[W_BZ] * q[W_BZ];
+    return std::sqrt((gamma * q[W_P] + b2) / q[W_RHO]);
+  }
+
+  // Eq. 15-16: the single normal field and psi at the face, from the reconstructed states.
+  template <int Dim, class Face>
+  static void face_normal_field(const Particles& p, const PhysicsConfig& cfg, int i, int j, riemann::FaceState& L,
+                                riemann::FaceState& R, Face& out) {
+    const double ch = std::max(p.ch[i], p.ch[j]);
+    double psiL = 0, psiR = 0;
+    if (cfg.dedner) {
+      psiL = L_psi(p, i);
+      psiR = L_psi(p, j);
+    }
+    double Bn = 0.5 * (L.B[0] + R.B[0]);
+    double psi = 0.5 * (psiL + psiR);
+    if (ch > 0 && cfg.dedner) {
+      Bn += (psiL - psiR) / (2.0 * ch);
+      psi += 0.5 * ch * (L.B[0] - R.B[0]);
+    }
+    L.B[0] = R.B[0] = Bn;
+    out.Bn = Bn;
+    out.psi = psi;
+    out.ch = ch;
+  }
+  static double L_psi(const Particles& p, int k) { return p.prim[k * p.n_prim + W_PSI]; }
+
+  // Induction flux back in the lab frame. The face moves with w = v_frame (+ S_M n for the
+  // Lagrangian face); the normal component carries -w_n B_n and the tangential -B_n v_t.
+  template <int Dim, class Face>
+  static void face_induction_flux(const riemann::RiemannFlux& rf, const double* n, const double* t1,
+                                  const double* t2, const double* vf, const riemann::FaceState& L,
+                                  riemann::FaceMotion motion, Face& out) {
+    const double Bn = L.B[0];
+    const double sm = motion == riemann::FaceMotion::Lagrangian ? rf.S_M : 0.0;
+    for (int d = 0; d < 3; ++d)
+      out.F[C_VBX + d] = rf.B[1] * t1[d] + rf.B[2] * t2[d] - Bn * (vf[d] + sm * n[d]);
+    out.F[C_MPSI] = 0;
+  }
+
+  // Eq. 14: (V div B)* and (V grad psi)*, outward from each particle.
+  template <int Dim, class Face>
+  static void face_sources(Particles& p, int i, int j, const double* A, double amag, const Face& f) {
+    p.divB[i] += f.Bn * amag;
+    p.divB[j] -= f.Bn * amag;
+    for (int d = 0; d < Dim; ++d) {
+      p.gradpsi[i * 3 + d] += f.psi * A[d];
+      p.gradpsi[j * 3 + d] -= f.psi * A[d];
+    }
+  }
+
+  // Powell and Dedner source terms of Eq. 14, applied once the face sums are complete.
+  template <int Dim>
+  static void end_flux(Particles& p, const PhysicsConfig& cfg, int i) {
+    const double* q = &p.prim[i * p.n_prim];
+    double* du = &p.dcons[i * p.n_cons];
+    const double D = p.divB[i];
+    const double* G = &p.gradpsi[i * 3];
+    const double* B = &q[W_BX];
+    const double* v = &q[W_VX];
+    if (cfg.powell) {
+      const double vb = v[0] * B[0] + v[1] * B[1] + v[2] * B[2];
+      for (int d = 0; d < 3; ++d) {
+        du[C_MOMX + d] -= D * B[d];
+        du[C_VBX + d] -= D * v[d];
+      }
+      du[C_ENERGY] -= D * vb;
+    }
+    if (cfg.dedner) {
+      const double ch = p.ch[i];
+      for (int d = 0; d < 3; ++d) du[C_VBX + d] -= G[d];
+      du[C_ENERGY] -= B[0] * G[0] + B[1] * G[1] + B[2] * G[2];
+      double damp = 0;
+      if (ch > 0) {
+        const double V = p.volume[i];
+        const double L = effective_size<Dim>(V);
+        const double tau = L / (cfg.cr * ch);
+        damp = p.cons[i * p.n_cons + C_MPSI] / tau;
+      }
+      du[C_MPSI] -= D * q[W_RHO] * ch * ch + damp;
+    }
+  }
+
+  // L_i of the paper (Sec. 3.1): V, sqrt(2V/pi), (3V/4pi)^(1/3).
+  template <int Dim>
+  static double effective_size(double V) {
+    if constexpr (Dim == 1) return V;
+    else if constexpr (Dim == 2) return std::sqrt(2.0 * V / std::numbers::pi);
+    else return std::cbrt(3.0 * V / (4.0 * std::numbers::pi));
+  }
+
+  template <int Dim>
+  static double divb_measure(const Particles& p, const PhysicsConfig&, std::size_t i) {
+    const double* q = &p.prim[i * p.n_prim];
+    const double b = std::sqrt(q[W_BX] * q[W_BX] + q[W_BY] * q[W_BY] + q[W_BZ] * q[W_BZ]);
+    if (!(b > 0)) return 0.0;
+    return p.h[i] * std::fabs(p.divB[i] / p.volume[i]) / b;
+  }
+};
+
+struct Direct : FieldFaces {
+  static constexpr const char* name = "direct";
+  static constexpr bool smoothing = false;
+  template <int Dim> static constexpr int n_extra() { return 0; }
+
+  template <int Dim>
+  static void load(Particles& p, const PhysicsConfig&, const InitialConditions& ic, std::size_t i, double V) {
+    double* c = &p.cons[i * p.n_cons];
+    double b2 = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double b = ic.B[i][d];
+      c[C_VBX + d] = V * b;
+      p.prim[i * p.n_prim + W_BX + d] = b;
+      b2 += b * b;
+    }
+    c[C_ENERGY] += 0.5 * V * b2;
+    c[C_MPSI] = 0;
+  }
+  template <int Dim> static void load_globals(const PhysicsConfig&, const InitialConditions&) {}
+  template <int Dim> static void drift(Particles&, const PhysicsConfig&, std::size_t, double) {}
+  template <int Dim> static void gradient_ghost(Particles&, const PhysicsConfig&, std::size_t) {}
+
+  // Predicted B = (V B)/V and psi = (m psi)/m; returns the magnetic energy V B^2/2.
+  template <int Dim>
+  static double predict_field(Particles&, const PhysicsConfig&, std::size_t, const double* up, double V, double* w) {
+    double b2 = 0;
+    for (int d = 0; d < 3; ++d) {
+      w[W_BX + d] = up[C_VBX + d] / V;
+      b2 += w[W_BX + d] * w[W_BX + d];
+    }
+    w[W_PSI] = up[C_MPSI] / up[C_MASS];
+    return 0.5 * V * b2;
+  }
+  template <int Dim>
+  static void field_at(const Particles& p, const PhysicsConfig&, std::size_t i, double* b) {
+    for (int d = 0; d < 3; ++d) b[d] = p.cons[i * p.n_cons + C_VBX + d] / p.volume[i];
+  }
+  template <int Dim>
+  static double magnetic_energy(const Particles& p, const PhysicsConfig&, std::size_t i) {
+    double s = 0;
+    for (int d = 0; d < 3; ++d) s += p.cons[i * p.n_cons + C_VBX + d] * p.cons[i * p.n_cons + C_VBX + d];
+    return 0.5 * s / p.volume[i];
+  }
+  template <int Dim> static void export_extra(const Particles&, const PhysicsConfig&, std::vector<io::Dataset>&) {}
+};
+
+}  // namespace vpmhd::mhd

@@ -1,0 +1,152 @@
+// Ideal MHD baselines (direct: HLLD + Powell + Dedner): Brio-Wu against the independent FV
+// reference, and the Orszag-Tang vortex's conservation and point symmetry.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include "harness.hpp"
+#include "reference/fv_mhd_1d.hpp"
+#include "time/simulation.hpp"
+
+using namespace vpmhd;
+
+namespace {
+
+std::unique_ptr<Simulation> mhd_sim(const std::string& scene, std::vector<std::string> sets) {
+  sets.push_back("Statistics.progress=false");
+  RunOptions o;
+  o.quiet = true;
+  o.write_output = false;
+  static std::vector<config::Params> keep;  // a Simulation refers to its parameters
+  keep.push_back(test::scene_params(scene, sets));
+  return make_simulation(keep.back(), o);
+}
+
+const io::Dataset& field(const std::vector<io::Dataset>& ds, const std::string& name) {
+  for (const auto& d : ds)
+    if (d.name == name) return d;
+  FAIL("no dataset " << name);
+  return ds.front();
+}
+
+struct BrioWuErrors {
+  double l1_rho, l1_by, max_dbx;
+};
+
+const reference::FVResult& brio_wu_reference() {
+  static const reference::FVResult ref = reference::brio_wu_reference(2048);
+  return ref;
+}
+
+double interp(const std::vector<double>& x, const std::vector<double>& y, double xq) {
+  auto it = std::lower_bound(x.begin(), x.end(), xq);
+  if (it == x.begin()) return y.front();
+  if (it == x.end()) return y.back();
+  const std::size_t k = static_cast<std::size_t>(it - x.begin());
+  const double t = (xq - x[k - 1]) / (x[k] - x[k - 1]);
+  return y[k - 1] + t * (y[k] - y[k - 1]);
+}
+
+BrioWuErrors brio_wu_errors(const std::string& hydro, const std::string& scheme) {
+  auto sim = mhd_sim("brio_wu_1d", {"Hydro.scheme=" + hydro, "MHD.scheme=" + scheme});
+  while (sim->step()) {
+  }
+  REQUIRE(sim->time() == Approx(0.2).epsilon(1e-15));
+  const auto& ref = brio_wu_reference();
+  std::vector<double> rr, rb;
+  for (const auto& q : ref.q) {
+    rr.push_back(q.rho);
+    rb.push_back(q.By);
+  }
+  const auto ds = sim->export_datasets();
+  const auto& X = field(ds, "Coordinates");
+  const auto& R = field(ds, "Density");
+  const auto& B = field(ds, "MagneticField");
+  BrioWuErrors e{0, 0, 0};
+  int n = 0;
+  for (std::size_t i = 0; i < X.rows; ++i) {
+    e.max_dbx = std::max(e.max_dbx, std::fabs(B.f[3 * i] - 0.75));
+    const double x = X.f[3 * i];
+    if (x < 1.5 || x > 2.5) continue;
+    e.l1_rho += std::fabs(R.f[i] - interp(ref.x, rr, x));
+    e.l1_by += std::fabs(B.f[3 * i + 1] - interp(ref.x, rb, x));
+    ++n;
+  }
+  e.l1_rho /= n;
+  e.l1_by /= n;
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("Brio-Wu 1D with direct MHD against the FV reference", "[validation][mhd]") {
+  // Bounds: the errors measured at resolution 224 (docs/accuracy.md) plus ~30%; the FV
+  // reference at 2048 cells is itself within 1.7e-3 of its 8192-cell solution in L1(rho).
+  const BrioWuErrors mfm = brio_wu_errors("mfm", "direct");
+  const BrioWuErrors mfv = brio_wu_errors("mfv", "direct");
+  WARN("Brio-Wu 1D direct-MFM: L1(rho) " << mfm.l1_rho << ", L1(By) " << mfm.l1_by << ", max|Bx-0.75| " << mfm.max_dbx);
+  WARN("Brio-Wu 1D direct-MFV: L1(rho) " << mfv.l1_rho << ", L1(By) " << mfv.l1_by << ", max|Bx-0.75| " << mfv.max_dbx);
+  CHECK(mfm.l1_rho < 0.0135);
+  CHECK(mfm.l1_by < 0.018);
+  CHECK(mfm.max_dbx < 0.17);
+  CHECK(mfv.l1_rho < 0.011);
+  CHECK(mfv.l1_by < 0.018);
+  CHECK(mfv.max_dbx < 0.125);
+}
+
+TEST_CASE("Orszag-Tang 2D at 64^2 to t=0.5: conservation and point symmetry", "[regression][mhd]") {
+  auto run = [](bool powell) {
+    auto sim = mhd_sim("orszag_tang_2d", {"Scene.resolution=64", "TimeIntegration.time_end=0.5", "Snapshots.times=[]",
+                                          std::string("MHD.powell=") + (powell ? "true" : "false")});
+    sim->initialise();
+    const Totals t0 = sim->totals();
+    while (sim->step()) {
+    }
+    return std::make_pair(t0, std::move(sim));
+  };
+  SECTION("Powell + Dedner") {
+    auto [t0, sim] = run(true);
+    const Totals t1 = sim->totals();
+    const double dm = std::fabs(t1.mass - t0.mass) / t0.mass;
+    const double de = std::fabs(t1.e_total() - t0.e_total()) / t0.e_total();
+    double dp = 0;
+    for (int d = 0; d < 3; ++d) dp = std::max(dp, std::fabs(t1.momentum[d] - t0.momentum[d]));
+    WARN("OT 64^2 t=0.5 direct: mass " << dm << ", |dp| " << dp << ", energy " << de << ", mean h|divB|/|B| "
+                                         << t1.divb_mean);
+    CHECK(dm < 1e-13);        // MFM: no mass flux at all
+    CHECK(dp < 1e-12);        // the Powell force is small here; measured ~1e-17, bound for safety
+    CHECK(de < 0.04);         // Powell and Dedner energy terms are not conservative: 2.7% measured
+    // Point symmetry rho(x,y) = rho(1-x,1-y): pair each lattice particle with its mirror image.
+    const auto ds = sim->export_datasets();
+    const auto& X = field(ds, "Coordinates");
+    const auto& R = field(ds, "Density");
+    const auto& ID = field(ds, "ParticleIDs");
+    const int n = 64;
+    std::vector<std::size_t> at(X.rows);
+    for (std::size_t i = 0; i < X.rows; ++i) at[static_cast<std::size_t>(ID.i[i] - 1)] = i;
+    double worst_rho = 0, worst_pos = 0;
+    for (std::size_t k = 0; k < X.rows; ++k) {
+      const int ix = static_cast<int>(k % n), iy = static_cast<int>(k / n);
+      const std::size_t mk = static_cast<std::size_t>((n - 1 - ix) + (n - 1 - iy) * n);
+      const std::size_t a = at[k], b = at[mk];
+      worst_rho = std::max(worst_rho, std::fabs(R.f[a] - R.f[b]) / R.f[a]);
+      for (int d = 0; d < 2; ++d) {
+        double s = X.f[3 * a + d] + X.f[3 * b + d] - 1.0;
+        s -= std::round(s);
+        worst_pos = std::max(worst_pos, std::fabs(s));
+      }
+    }
+    WARN("OT point symmetry at t=0.5: density " << worst_rho << ", position " << worst_pos);
+    // Round-off seeds the asymmetry (the scheme is symmetric, its summation order is not);
+    // measured ~1e-11 at t=0.5.
+    CHECK(worst_rho < 1e-8);
+    CHECK(worst_pos < 1e-8);
+  }
+  SECTION("without the Powell source momentum is conserved to round-off") {
+    auto [t0, sim] = run(false);
+    const Totals t1 = sim->totals();
+    double dp = 0;
+    for (int d = 0; d < 3; ++d) dp = std::max(dp, std::fabs(t1.momentum[d] - t0.momentum[d]));
+    CHECK(dp < 1e-14);
+  }
+}
