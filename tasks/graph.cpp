@@ -30,11 +30,10 @@ int TaskGraph::add(const Task& t) {
   return static_cast<int>(tasks_.size()) - 1;
 }
 
-TaskGraph::TaskGraph(const Cells& cs, bool with_smoothing) {
+TaskGraph::TaskGraph(const Cells& cs, const std::vector<ExtraPass>& extra) {
   const int ntop = cs.n_top;
   auto count_of = [&](int c) { return cs.cells[c].count; };
-  std::vector<int> drift(ntop), ghost(ntop), gghost(ntop), sghost(ntop, -1), endflux(ntop), kick(ntop),
-      step(ntop);
+  std::vector<int> drift(ntop), ghost(ntop), gghost(ntop), endflux(ntop), kick(ntop), step(ntop);
   for (int c = 0; c < ntop; ++c) drift[c] = add({TaskType::drift, c, -1, -1, 0, count_of(c)});
 
   // Pairs ordered by offset class then by the parity of ci along the offset's leading axis:
@@ -97,13 +96,14 @@ TaskGraph::TaskGraph(const Cells& cs, bool with_smoothing) {
     edge(glast[c], gghost[c]);
   }
   std::vector<int> flux_entry = gghost;
-  if (with_smoothing) {
-    auto slast = pass(TaskType::vp_smooth_self, TaskType::vp_smooth_pair, gghost);
+  for (const ExtraPass& x : extra) {
+    auto xlast = pass(x.self, x.pair, flux_entry);
+    std::vector<int> xghost(ntop);
     for (int c = 0; c < ntop; ++c) {
-      sghost[c] = add({TaskType::smooth_ghost, c, -1, -1, 0, count_of(c)});
-      edge(slast[c], sghost[c]);
+      xghost[c] = add({x.ghost, c, -1, -1, 0, count_of(c)});
+      edge(xlast[c], xghost[c]);
     }
-    flux_entry = sghost;
+    flux_entry = xghost;
   }
   auto flast = pass(TaskType::flux_self, TaskType::flux_pair, flux_entry);
   for (int c = 0; c < ntop; ++c) {

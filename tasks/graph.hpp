@@ -30,8 +30,13 @@ struct TaskRecord {  // one executed task, for the dumps
 
 class TaskGraph {
  public:
+  // A self/pair pass with its ghost, inserted between gradient_ghost and the fluxes (the VP
+  // smoothing, or one constrained-gradient iteration).
+  struct ExtraPass {
+    TaskType self, pair, ghost;
+  };
   // Build the tasks and dependencies of one step over every top cell holding particles.
-  TaskGraph(const Cells& cells, bool with_smoothing);
+  TaskGraph(const Cells& cells, const std::vector<ExtraPass>& extra);
   ~TaskGraph();
   TaskGraph(const TaskGraph&) = delete;
   TaskGraph& operator=(const TaskGraph&) = delete;

@@ -8,7 +8,7 @@ namespace vpmhd::tasks {
 
 enum class TaskType : int {
   drift, density_self, density_pair, ghost, gradient_self, gradient_pair, gradient_ghost,
-  vp_smooth_self, vp_smooth_pair, smooth_ghost, flux_self, flux_pair, end_flux, kick, timestep,
+  vp_smooth_self, vp_smooth_pair, smooth_ghost, cg_self, cg_pair, cg_ghost, flux_self, flux_pair, end_flux, kick, timestep,
   count
 };
 
@@ -29,6 +29,9 @@ inline constexpr std::array<TaskTypeInfo, static_cast<int>(TaskType::count)> tas
     {"vp_smooth_self", "x h volume B_d", "prim(B)"},
     {"vp_smooth_pair", "x h volume B_d", "prim(B)"},
     {"smooth_ghost", "prim(B)", "prim(B)"},
+    {"cg_self", "x h volume T prim grad", "aux(div, M)"},
+    {"cg_pair", "x h volume T prim grad", "aux(div, M)"},
+    {"cg_ghost", "aux grad", "grad(B)"},
     {"flux_self", "x h volume T prim grad", "dcons vsig divB gradpsi"},
     {"flux_pair", "x h volume T prim grad", "dcons vsig divB gradpsi"},
     {"end_flux", "dcons divB gradpsi prim", "dcons"},

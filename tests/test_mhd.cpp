@@ -150,3 +150,17 @@ TEST_CASE("Orszag-Tang 2D at 64^2 to t=0.5: conservation and point symmetry", "[
     CHECK(dp < 1e-14);
   }
 }
+
+TEST_CASE("constrained gradients lower the divergence error of direct on Orszag-Tang", "[regression][mhd]") {
+  auto mean_divb = [](const std::string& scheme) {
+    auto sim = mhd_sim("orszag_tang_2d", {"Scene.resolution=64", "TimeIntegration.time_end=0.5", "Snapshots.times=[]",
+                                          "MHD.scheme=" + scheme});
+    while (sim->step()) {
+    }
+    return sim->totals().divb_mean;
+  };
+  const double direct = mean_divb("direct"), cg = mean_divb("cg");
+  WARN("OT 64^2 t=0.5 mean h|divB|/|B|: direct " << direct << ", cg " << cg << ", factor " << direct / cg);
+  // Measured factor 2.0 with MHD.cg_iterations = 3; the bound leaves 20% room.
+  CHECK(direct / cg > 1.6);
+}

@@ -80,6 +80,8 @@ def gamma_of(snap):
 def reference_path(args):
     """The reference CSV: --reference, or OUTPUT_DIR/brio_wu_reference.csv (made if missing)."""
     if args.reference:
+        if not os.path.isfile(args.reference):
+            raise FileNotFoundError(f"--reference {args.reference}: no such file")
         return args.reference
     cand = os.path.join(args.output_dirs[0], REF_NAME)
     if os.path.isfile(cand):
@@ -108,7 +110,11 @@ def ref_at(ref, key, x, t, ref_time):
     """The reference at positions x and time t (self-similar in (x - 2) / t)."""
     if ref is None:
         return np.full_like(np.asarray(x, dtype=float), np.nan)
-    xs = X0 + (np.asarray(x, dtype=float) - X0) * (ref_time / t) if t > 0 else x
+    x = np.asarray(x, dtype=float)
+    if t > 0:
+        xs = X0 + (x - X0) * (ref_time / t)
+    else:  # the initial discontinuity: the outermost reference states
+        xs = np.where(x < X0, ref["x"][0], ref["x"][-1])
     return np.interp(xs, ref["x"], ref[key])
 
 
@@ -162,7 +168,11 @@ def main(argv=None):
     if labels is None:
         labels = unique_labels([run_label(s, d) for d, _, s in runs], args.output_dirs)
 
-    ref_file = reference_path(args)
+    try:
+        ref_file = reference_path(args)
+    except FileNotFoundError as exc:
+        print(exc, file=sys.stderr)
+        return 1
     ref = load_reference(ref_file) if ref_file else None
 
     xlim = L1_RANGE if args.zoom else (0.0, 4.0)

@@ -77,6 +77,24 @@ def fields_of(snap):
     return pos, box[:2], {"rho": rho, "P": P, "B2": 0.5 * np.sum(B * B, axis=1)}
 
 
+def with_periodic_ghosts(pos, box, values, margin=0.04):
+    """Positions and values plus the periodic images within margin*box outside the box, so
+    that a triangulation covers the whole box (clipped to it by the axis limits)."""
+    m = margin * box
+    pts, idx = [pos], [np.arange(len(pos))]
+    for sx in (-1, 0, 1):
+        for sy in (-1, 0, 1):
+            if sx == 0 and sy == 0:
+                continue
+            shifted = pos + np.array([sx, sy]) * box
+            sel = np.nonzero((shifted[:, 0] > -m[0]) & (shifted[:, 0] < box[0] + m[0])
+                             & (shifted[:, 1] > -m[1]) & (shifted[:, 1] < box[1] + m[1]))[0]
+            pts.append(shifted[sel])
+            idx.append(sel)
+    idx = np.concatenate(idx)
+    return np.concatenate(pts), {k: v[idx] for k, v in values.items()}
+
+
 def central_pressure(pos, box, P):
     d = pos - np.array(CENTER)
     d = (d + 0.5 * box) % box - 0.5 * box  # nearest image
@@ -161,7 +179,8 @@ def main(argv=None):
                                    "B2_max": float(np.max(q["B2"]))}
             print(f"P_center[{label},{key}] = {pc:.6g}")
             print(f"sym[{label},{key}] = {sym:.6e}")
-            row.append((mtri.Triangulation(pos[:, 0], pos[:, 1]), q, t, box))
+            gpos, gq = with_periodic_ghosts(pos, box, {f: q[f] for f in fields})
+            row.append((mtri.Triangulation(gpos[:, 0], gpos[:, 1]), gq, t, box))
         maps.append(row)
 
     # Colour scales shared down each (time, field) column.
@@ -174,8 +193,8 @@ def main(argv=None):
             lims[(j, f)] = (float(np.min(vals)), float(np.max(vals)))
 
     size = 2.6
-    fig, axes = plt.subplots(nrow, ncol, figsize=(size * ncol + 0.4, size * nrow + 1.0),
-                             squeeze=False)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(size * ncol + 0.4, size * nrow + 1.1),
+                             squeeze=False, layout="constrained")
     for i in range(nrow):
         for j in range(len(times)):
             tri, q, t, box = maps[i][j]
@@ -193,8 +212,8 @@ def main(argv=None):
                 if m == 0 and j == 0:
                     ax.set_ylabel(labels[i], fontsize=10)
                 if i == nrow - 1:
-                    cb = fig.colorbar(pc, ax=axes[:, j * len(fields) + m], orientation="horizontal",
-                                      fraction=0.9 / (nrow + 2), pad=0.02, aspect=18)
+                    cb = fig.colorbar(pc, ax=axes[:, j * len(fields) + m], location="bottom",
+                                      shrink=0.9, aspect=15, pad=0.01)
                     cb.ax.tick_params(labelsize=7)
     fig.suptitle("Orszag-Tang vortex (2D)")
     out = args.out or os.path.join(args.output_dirs[0], "orszag_tang_2d.png")

@@ -21,6 +21,7 @@ struct Particles {
   int n_prim = N_PRIM_HYDRO;   // primitive components in use
   int n_grad = N_PRIM_HYDRO;   // fields whose gradients are computed (primitives + scheme extras)
   int n_extra = 0;             // scheme fields (vector potential, Euler potentials) per particle
+  int n_aux = 0;               // scheme scratch per particle (e.g. constrained-gradient sums)
 
   std::array<std::vector<double>, 3> x, v;  // position, velocity v^{n+1/2} after the first kick
   std::vector<double> h;                    // kernel support radius (Eq. 13)
@@ -36,6 +37,7 @@ struct Particles {
   std::vector<double> rmax;                 // max neighbour distance (limiter reach)
   std::vector<double> vsig;                 // max pairwise signal speed
   std::vector<double> extra;                // n x n_extra scheme variables (A, or alpha/beta)
+  std::vector<double> aux;                  // n x n_aux scheme scratch
   std::vector<double> divB;                 // (V div B)* of Eq. 14
   std::vector<double> gradpsi;              // n x 3, (V grad psi)* of Eq. 14
   std::vector<double> ch;                   // cleaning speed c_h,i
@@ -49,7 +51,7 @@ struct Particles {
     for (auto* a : {&x[0], &x[1], &x[2], &v[0], &v[1], &v[2]}) f(*a, 1);
     f(h, 1); f(omega, 1); f(domega_dh, 1); f(volume, 1); f(cond, 1); f(T, 9);
     f(cons, n_cons); f(dcons, n_cons); f(prim, n_prim); f(grad, n_grad * 3);
-    f(gmin, n_grad); f(gmax, n_grad); f(rmax, 1); f(vsig, 1); f(extra, n_extra);
+    f(gmin, n_grad); f(gmax, n_grad); f(rmax, 1); f(vsig, 1); f(extra, n_extra); f(aux, n_aux);
     f(divB, 1); f(gradpsi, 3); f(ch, 1);
   }
   void permute(const std::vector<std::uint32_t>& order);  // new[k] = old[order[k]]

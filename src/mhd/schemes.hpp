@@ -1,10 +1,11 @@
 #pragma once
 // The MHD schemes compiled into vpmhd. Each lives in its own folder with the same small
 // interface (per-particle state, face hooks, ghost/finish hooks, I/O fields).
+#include "mhd/cg/scheme.hpp"
 #include "mhd/direct/scheme.hpp"
 #include "mhd/none/scheme.hpp"
 
 namespace vpmhd::mhd {
 template <class... S> struct SchemeList {};
-using AllSchemes = SchemeList<None, Direct>;
+using AllSchemes = SchemeList<None, Direct, CG>;
 }  // namespace vpmhd::mhd

@@ -203,6 +203,7 @@ class Engine final : public Simulation {
     p_.n_cons = S::has_B ? N_CONS_MAX : N_CONS_HYDRO;
     p_.n_prim = S::has_B ? N_PRIM_MAX : N_PRIM_HYDRO;
     p_.n_extra = S::template n_extra<Dim>();
+    if constexpr (S::has_B) p_.n_aux = S::template n_aux<Dim>();
     p_.n_grad = p_.n_prim + p_.n_extra;
     p_.resize(n);
     const double gamma = cfg_.gamma;
@@ -247,7 +248,7 @@ class Engine final : public Simulation {
       }
     const double reach = 1.3 * max_h();
     cells_ = build_cells(p_, box_, reach, task_size_, split_size_);
-    graph_ = std::make_unique<tasks::TaskGraph>(cells_, S::smoothing);
+    graph_ = std::make_unique<tasks::TaskGraph>(cells_, S::extra_passes(cfg_));
     drift_since_rebuild_ = 0;
     ++rebuilds_;
   }
@@ -330,7 +331,10 @@ class Engine final : public Simulation {
       case TaskType::vp_smooth_self:
       case TaskType::vp_smooth_pair:
       case TaskType::smooth_ghost:
-        if constexpr (S::smoothing) S::template smoothing_task<Dim>(P, cells_, t);
+      case TaskType::cg_self:
+      case TaskType::cg_pair:
+      case TaskType::cg_ghost:
+        if constexpr (S::has_B) S::template extra_task<Dim>(P, cells_, t);
         break;
       case TaskType::flux_self:
         walk_self<Dim>(cells_, t.ci, 1.0, [&](int a) { P.flux_leaf_self(a); },

@@ -12,6 +12,7 @@
 #include "io/snapshot.hpp"
 #include "riemann/hlld.hpp"
 #include "scenes/scenes.hpp"
+#include "tasks/graph.hpp"
 
 namespace vpmhd::mhd {
 
@@ -132,8 +133,9 @@ struct FieldFaces {
 
 struct Direct : FieldFaces {
   static constexpr const char* name = "direct";
-  static constexpr bool smoothing = false;
   template <int Dim> static constexpr int n_extra() { return 0; }
+  template <int Dim> static constexpr int n_aux() { return 0; }
+  static std::vector<tasks::TaskGraph::ExtraPass> extra_passes(const PhysicsConfig&) { return {}; }
 
   template <int Dim>
   static void load(Particles& p, const PhysicsConfig&, const InitialConditions& ic, std::size_t i, double V) {
@@ -173,6 +175,7 @@ struct Direct : FieldFaces {
     for (int d = 0; d < 3; ++d) s += p.cons[i * p.n_cons + C_VBX + d] * p.cons[i * p.n_cons + C_VBX + d];
     return 0.5 * s / p.volume[i];
   }
+  template <int Dim, class P, class C, class T> static void extra_task(P&, const C&, const T&) {}
   template <int Dim> static void export_extra(const Particles&, const PhysicsConfig&, std::vector<io::Dataset>&) {}
 };
 
