@@ -231,7 +231,8 @@ struct Passes {
     if (cfg.beta <= 0) return;
     const int ng = p.n_grad;
     const double reach = 0.5 * p.rmax[i];
-    for (int f = 0; f < ng; ++f) {
+    // Only the reconstructed primitives: potentials' gradients define B and stay unlimited.
+    for (int f = 0; f < p.n_prim; ++f) {
       double* g = &p.grad[(i * ng + f) * 3];
       double gn = 0;
       for (int d = 0; d < Dim; ++d) gn += g[d] * g[d];

@@ -3,9 +3,11 @@
 // interface (per-particle state, face hooks, ghost/finish hooks, I/O fields).
 #include "mhd/cg/scheme.hpp"
 #include "mhd/direct/scheme.hpp"
+#include "mhd/ep/scheme.hpp"
 #include "mhd/none/scheme.hpp"
+#include "mhd/vp/scheme.hpp"
 
 namespace vpmhd::mhd {
 template <class... S> struct SchemeList {};
-using AllSchemes = SchemeList<None, Direct, CG>;
+using AllSchemes = SchemeList<None, Direct, CG, VP, EP>;
 }  // namespace vpmhd::mhd

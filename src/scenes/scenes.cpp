@@ -110,7 +110,8 @@ InitialConditions uniform(const config::Params& prm) {
 InitialConditions brio_wu(const config::Params& prm, int dim) {
   // Brio & Wu (1988) as in the paper's Sec. 4.1: periodic (0,4) [x (0,0.25) in 2D], a uniform
   // lattice with masses proportional to density, gamma = 2, discontinuities at x = 2 and at the
-  // periodic seam x = 0 = 4. A_z = 0.75 y - |x - 2| + 2 (the paper's gauge, up to a constant).
+  // periodic seam x = 0 = 4. The paper's A_z = 0.75 y -+ (x - 2) is split into the mean field
+  // B0 = (0.75, 0, 0) and the periodic part A'_z = |x - 2| - 2.
   InitialConditions ic;
   ic.box.dim = dim;
   const int res = static_cast<int>(prm.get_int("Scene.resolution"));
@@ -121,7 +122,7 @@ InitialConditions brio_wu(const config::Params& prm, int dim) {
   lattice(dim, {nx, ny, 1}, {0, 0, 0}, ic.box.L, [&](const std::array<double, 3>& x) {
     const bool left = x[0] < 2.0;
     const double rho = left ? 1.0 : 0.125, P = left ? 1.0 : 0.1, By = left ? 1.0 : -1.0;
-    const double Az = 0.75 * x[1] - std::fabs(x[0] - 2.0) + 2.0;
+    const double Az = std::fabs(x[0] - 2.0) - 2.0;
     ic.add(x, rho * vol, rho, P, {0, 0, 0}, {0.75, By, 0}, {0, 0, Az});
   });
   ic.B0 = {0.75, 0, 0};
@@ -139,6 +140,42 @@ InitialConditions orszag_tang_2d(const config::Params& prm) {
   lattice(2, {n, n, 1}, {0, 0, 0}, {1, 1, 1}, [&](const std::array<double, 3>& x) {
     const double Az = (2.0 * std::cos(2 * pi * x[1]) + std::cos(4 * pi * x[0])) / (8.0 * std::pow(pi, 1.5));
     ic.add(x, m, rho, P, {-std::sin(2 * pi * x[1]), std::sin(2 * pi * x[0]), 0},
+           {-b0 * std::sin(2 * pi * x[1]), b0 * std::sin(4 * pi * x[0]), 0}, {0, 0, Az});
+  });
+  return ic;
+}
+
+InitialConditions field_loop_2d(const config::Params& prm) {
+  // Gardiner & Stone (2005) advected field loop: [-1,1]x[-0.5,0.5] (here shifted to [0,2)x[0,1)),
+  // rho = P = 1, v = (2,1), A_z = A0 (R - r) inside R = 0.3, A0 = 1e-3, gamma 5/3.
+  InitialConditions ic;
+  ic.box.dim = 2;
+  ic.box.L = {2, 1, 1};
+  const int n = static_cast<int>(prm.get_int("Scene.resolution"));  // particles per unit length
+  const double A0 = 1e-3, R = 0.3, m = 1.0 / (static_cast<double>(n) * n);
+  lattice(2, {2 * n, n, 1}, {0, 0, 0}, {2, 1, 1}, [&](const std::array<double, 3>& x) {
+    const double dx = x[0] - 1.0, dy = x[1] - 0.5, r = std::hypot(dx, dy);
+    const double Az = r < R ? A0 * (R - r) : 0.0;
+    std::array<double, 3> B{0, 0, 0};
+    if (r < R && r > 0) B = {-A0 * dy / r, A0 * dx / r, 0};  // curl of A_z
+    ic.add(x, m, 1.0, 1.0, {2, 1, 0}, B, {0, 0, Az});
+  });
+  return ic;
+}
+
+InitialConditions orszag_tang_3d(const config::Params& prm) {
+  // The 3D Orszag-Tang vortex of Helzel et al. (2011) as in the paper's Sec. 4.3.
+  InitialConditions ic;
+  ic.box.dim = 3;
+  ic.box.L = {1, 1, 1};
+  const int n = static_cast<int>(prm.get_int("Scene.resolution"));
+  const double eps = prm.get_double("Scene.eps_p");
+  const double rho = 25.0 / (36.0 * pi), P = 5.0 / (12.0 * pi), b0 = 1.0 / std::sqrt(4.0 * pi);
+  const double m = rho / (static_cast<double>(n) * n * n);
+  lattice(3, {n, n, n}, {0, 0, 0}, {1, 1, 1}, [&](const std::array<double, 3>& x) {
+    const double sz = 1.0 + eps * std::sin(2 * pi * x[2]);
+    const double Az = (2.0 * std::cos(2 * pi * x[1]) + std::cos(4 * pi * x[0])) / (8.0 * std::pow(pi, 1.5));
+    ic.add(x, m, rho, P, {-sz * std::sin(2 * pi * x[1]), sz * std::sin(2 * pi * x[0]), eps * std::sin(2 * pi * x[2])},
            {-b0 * std::sin(2 * pi * x[1]), b0 * std::sin(4 * pi * x[0]), 0}, {0, 0, Az});
   });
   return ic;
@@ -192,6 +229,14 @@ const std::vector<SceneInfo>& scene_list() {
        {{"Scene.resolution", "256"}, {"Hydro.gamma", "1.6666666666666667"}, {"MHD.scheme", "direct"},
         {"TimeIntegration.time_end", "4.0"}, {"Snapshots.times", "[0.2, 0.5, 1.0, 1.5, 2.0, 4.0]"},
         {"Snapshots.directory", "\"output/orszag_tang_2d\""}}},
+      {"field_loop_2d", 2, "Gardiner-Stone field loop advected across the periodic box, to t=2",
+       {{"Scene.resolution", "64"}, {"Hydro.gamma", "1.6666666666666667"}, {"MHD.scheme", "vp"},
+        {"TimeIntegration.time_end", "2.0"}, {"Snapshots.times", "[0.5, 1.0, 2.0]"},
+        {"Snapshots.directory", "\"output/field_loop_2d\""}}},
+      {"orszag_tang_3d", 3, "3D Orszag-Tang vortex (Helzel et al.), eps_p=0.2, 64^3, to t=4",
+       {{"Scene.resolution", "64"}, {"Hydro.gamma", "1.6666666666666667"}, {"MHD.scheme", "vp"},
+        {"TimeIntegration.time_end", "4.0"}, {"Snapshots.times", "[0.5, 1.0, 2.0, 3.0, 4.0]"},
+        {"Snapshots.directory", "\"output/orszag_tang_3d\""}}},
       {"uniform", 0, "perturbed uniform periodic box (conservation and determinism checks)",
        {{"Scene.resolution", "16"}, {"Scene.perturbation", "0.1"}, {"TimeIntegration.time_end", "1.0"},
         {"Snapshots.directory", "\"output/uniform\""}}},
@@ -217,6 +262,8 @@ InitialConditions make_scene(const config::Params& prm) {
   if (name == "brio_wu") return brio_wu(prm, 2);
   if (name == "brio_wu_1d") return brio_wu(prm, 1);
   if (name == "orszag_tang_2d") return orszag_tang_2d(prm);
+  if (name == "field_loop_2d") return field_loop_2d(prm);
+  if (name == "orszag_tang_3d") return orszag_tang_3d(prm);
   if (name == "ic_file") return from_file(prm);
   scene_info(name);  // throws naming the allowed scenes
   throw config::ParamError("Scene.name=" + name + ": scene is listed but has no generator yet");

@@ -228,7 +228,7 @@ class Engine final : public Simulation {
       c[C_ENERGY] = m * (ic.P[i] / ((gamma - 1.0) * rho) + 0.5 * v2);
       if constexpr (S::has_B) S::template load<Dim>(p_, cfg_, ic, i, V);
     }
-    if constexpr (S::has_B) S::template load_globals<Dim>(cfg_, ic);
+    for (int d = 0; d < 3; ++d) cfg_.B0[d] = ic.B0[d];
   }
 
   double max_h() const {

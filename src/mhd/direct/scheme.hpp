@@ -150,7 +150,6 @@ struct Direct : FieldFaces {
     c[C_ENERGY] += 0.5 * V * b2;
     c[C_MPSI] = 0;
   }
-  template <int Dim> static void load_globals(const PhysicsConfig&, const InitialConditions&) {}
   template <int Dim> static void drift(Particles&, const PhysicsConfig&, std::size_t, double) {}
   template <int Dim> static void gradient_ghost(Particles&, const PhysicsConfig&, std::size_t) {}
 

@@ -1,0 +1,187 @@
+#pragma once
+// What the vector-potential (vp) and Euler-potential (ep) schemes share: B is never evolved by
+// the fluxes; each step B_d is built from the potentials' Eq. 9 gradients, then smoothed by
+// the kernel convolution of the paper's Eq. 19-20 (normalised so that a uniform field is
+// reproduced exactly) in its own task pass (vp_smooth self/pair, smooth_ghost), so that a cell's
+// fluxes wait only for the smoothing of that cell and its neighbours.
+// A mean field B0 is kept apart from the periodic potentials (DESIGN.md), so neighbours seen
+// across a periodic boundary need no special case.
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "geometry/walk.hpp"
+#include "mhd/direct/scheme.hpp"
+#include "tasks/graph.hpp"
+
+namespace vpmhd::mhd {
+
+template <class Derived>
+struct SmoothedPotential : FieldFaces {
+  // aux layout: B_d (3), smoothing numerator (3), denominator, specific energy without the
+  // magnetic part at the predicted state.
+  static constexpr int AUX_BD = 0, AUX_NUM = 3, AUX_DEN = 6, AUX_EK = 7;
+  template <int Dim> static constexpr int n_aux() { return 8; }
+
+  static std::vector<tasks::TaskGraph::ExtraPass> extra_passes(const PhysicsConfig&) {
+    using tasks::TaskType;
+    return {{TaskType::vp_smooth_self, TaskType::vp_smooth_pair, TaskType::smooth_ghost}};
+  }
+
+  template <int Dim>
+  static void load(Particles& p, const PhysicsConfig&, const InitialConditions& ic, std::size_t i, double V) {
+    double* c = &p.cons[i * p.n_cons];
+    double b2 = 0;
+    for (int d = 0; d < 3; ++d) {
+      p.prim[i * p.n_prim + W_BX + d] = ic.B[i][d];
+      b2 += ic.B[i][d] * ic.B[i][d];
+      c[C_VBX + d] = 0;  // unused: B follows from the potentials
+    }
+    c[C_ENERGY] += 0.5 * V * b2;
+    c[C_MPSI] = 0;
+    Derived::template load_potentials<Dim>(p, ic, i);
+  }
+
+  // The predicted state keeps last step's smoothed B until smooth_ghost has the new one; the
+  // specific energy without its magnetic part is stashed so the pressure can then be redone.
+  template <int Dim>
+  static double predict_field(Particles& p, const PhysicsConfig&, std::size_t i, const double* up, double V,
+                              double* w) {
+    double b2 = 0, v2 = 0;
+    for (int d = 0; d < 3; ++d) {
+      b2 += w[W_BX + d] * w[W_BX + d];
+      v2 += w[W_VX + d] * w[W_VX + d];
+    }
+    w[W_PSI] = up[C_MPSI] / up[C_MASS];
+    p.aux[i * p.n_aux + AUX_EK] = (up[C_ENERGY] - 0.5 * up[C_MASS] * v2) / up[C_MASS];
+    return 0.5 * V * b2;
+  }
+
+  template <int Dim>
+  static void gradient_ghost(Particles& p, const PhysicsConfig& cfg, std::size_t i) {
+    double* a = &p.aux[i * p.n_aux];
+    double bd[3];
+    Derived::template field_from_potentials<Dim>(p, i, bd);
+    for (int d = 0; d < 3; ++d) {
+      a[AUX_BD + d] = bd[d] + cfg.B0[d];
+      a[AUX_NUM + d] = 0;
+    }
+    a[AUX_DEN] = 0;
+  }
+
+  template <int Dim, class Passes>
+  static inline void smooth_ij(Passes& P, int i, int j, const std::array<double, 3>* sh) {
+    Particles& p = P.p;
+    double r2 = 0;
+    for (int d = 0; d < Dim; ++d) {
+      const double dx = p.x[d][j] + (sh ? (*sh)[d] : 0.0) - p.x[d][i];
+      r2 += dx * dx;
+    }
+    const double hi = p.h[i], hj = p.h[j];
+    if (r2 >= hi * hi && r2 >= hj * hj) return;
+    const double r = std::sqrt(r2);
+    double* ai = &p.aux[i * p.n_aux];
+    double* aj = &p.aux[j * p.n_aux];
+    if (r < hi) {
+      const double w = p.volume[j] * P.K.W(r, hi);
+      for (int d = 0; d < 3; ++d) ai[AUX_NUM + d] += w * aj[AUX_BD + d];
+      ai[AUX_DEN] += w;
+    }
+    if (r < hj) {
+      const double w = p.volume[i] * P.K.W(r, hj);
+      for (int d = 0; d < 3; ++d) aj[AUX_NUM + d] += w * ai[AUX_BD + d];
+      aj[AUX_DEN] += w;
+    }
+  }
+
+  template <int Dim, class Passes, class Cells_, class Task>
+  static void extra_task(Passes& P, const Cells_& cs, const Task& t) {
+    Particles& p = P.p;
+    auto leaf_pair = [&](int a, int b, const std::array<double, 3>* sh) {
+      const Cell& A = cs.cells[a];
+      const Cell& B = cs.cells[b];
+      for (int i = A.first; i < A.first + A.count; ++i)
+        for (int j = B.first; j < B.first + B.count; ++j) smooth_ij<Dim>(P, i, j, sh);
+    };
+    static constexpr std::array<double, 3> zero{0, 0, 0};
+    switch (t.type) {
+      case tasks::TaskType::vp_smooth_self:
+        walk_self<Dim>(
+            cs, t.ci, 1.0,
+            [&](int a) {
+              const Cell& A = cs.cells[a];
+              for (int i = A.first; i < A.first + A.count; ++i) {
+                double* ai = &p.aux[i * p.n_aux];
+                const double w = p.volume[i] * P.K.W(0.0, p.h[i]);
+                for (int d = 0; d < 3; ++d) ai[AUX_NUM + d] += w * ai[AUX_BD + d];
+                ai[AUX_DEN] += w;
+                for (int j = i + 1; j < A.first + A.count; ++j) smooth_ij<Dim>(P, i, j, nullptr);
+              }
+            },
+            [&](int a, int b) { leaf_pair(a, b, &zero); });
+        break;
+      case tasks::TaskType::vp_smooth_pair: {
+        const CellPair& pr = cs.pairs[t.pair];
+        walk_pair<Dim>(cs, pr.ci, pr.cj, pr.shift, 1.0, [&](int a, int b) { leaf_pair(a, b, &pr.shift); });
+        break;
+      }
+      case tasks::TaskType::smooth_ghost:
+        P.for_particles(t.ci, [&](int i) { finish_smoothing<Dim>(p, P.cfg, static_cast<std::size_t>(i)); });
+        break;
+      default: break;
+    }
+  }
+
+  // B = sum_j V_j B_d,j W_ij / sum_j V_j W_ij, then the pressure of the predicted state with it.
+  template <int Dim>
+  static void finish_smoothing(Particles& p, const PhysicsConfig& cfg, std::size_t i) {
+    double* a = &p.aux[i * p.n_aux];
+    double* w = &p.prim[i * p.n_prim];
+    double b2 = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double b = cfg.vp_smoothing && a[AUX_DEN] > 0 ? a[AUX_NUM + d] / a[AUX_DEN] : a[AUX_BD + d];
+      w[W_BX + d] = b;
+      b2 += b * b;
+    }
+    const double m = w[W_RHO] * p.volume[i];
+    const double u = std::max(a[AUX_EK] - 0.5 * p.volume[i] * b2 / m, cfg.u_floor);
+    w[W_P] = (cfg.gamma - 1.0) * w[W_RHO] * u;
+  }
+
+  // Powell's momentum and energy terms as for direct. B is rebuilt from the potentials every
+  // step, so the Dedner terms that act on B (and the energy term that pairs with them) have
+  // nothing to act on: with them, psi only drains energy, and Brio-Wu 1D went unstable
+  // (docs/vp.md). psi still evolves and enters the face field of Eq. 15-16.
+  template <int Dim>
+  static void end_flux(Particles& p, const PhysicsConfig& cfg, std::size_t i) {
+    const double* q = &p.prim[i * p.n_prim];
+    double* du = &p.dcons[i * p.n_cons];
+    const double D = p.divB[i];
+    if (cfg.powell) {
+      const double* B = &q[W_BX];
+      const double* v = &q[W_VX];
+      const double vb = v[0] * B[0] + v[1] * B[1] + v[2] * B[2];
+      for (int d = 0; d < 3; ++d) du[C_MOMX + d] -= D * B[d];
+      du[C_ENERGY] -= D * vb;
+    }
+    if (cfg.dedner) {
+      const double ch = p.ch[i];
+      double damp = 0;
+      if (ch > 0) damp = p.cons[i * p.n_cons + C_MPSI] * cfg.cr * ch / effective_size<Dim>(p.volume[i]);
+      du[C_MPSI] -= D * q[W_RHO] * ch * ch + damp;
+    }
+    for (int d = 0; d < 3; ++d) du[C_VBX + d] = 0;
+  }
+
+  template <int Dim>
+  static void field_at(const Particles& p, const PhysicsConfig&, std::size_t i, double* b) {
+    for (int d = 0; d < 3; ++d) b[d] = p.prim[i * p.n_prim + W_BX + d];
+  }
+  template <int Dim>
+  static double magnetic_energy(const Particles& p, const PhysicsConfig&, std::size_t i) {
+    const double* q = &p.prim[i * p.n_prim];
+    return 0.5 * p.volume[i] * (q[W_BX] * q[W_BX] + q[W_BY] * q[W_BY] + q[W_BZ] * q[W_BZ]);
+  }
+};
+
+}  // namespace vpmhd::mhd
