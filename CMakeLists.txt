@@ -71,6 +71,8 @@ if(VPMHD_BUILD_TESTS)
     VPMHD_BINARY="$<TARGET_FILE:vpmhd>" VPMHD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(vpmhd_tests vpmhd)
   set(PARSE_CATCH_TESTS_ADD_TARGET_IN_TEST_NAME OFF)
+  # A ctest entry whose name matches no Catch2 test must fail, not pass silently.
+  set(AdditionalCatchParameters -w NoTests)
   ParseAndAddCatchTests(vpmhd_tests)
 endif()
 

@@ -73,7 +73,7 @@ double sod_l1(int res) {
 
 }  // namespace
 
-TEST_CASE("mass, momentum and energy are conserved to round-off over 50 steps", "[regression][hydro]") {
+TEST_CASE("mass momentum and energy are conserved to round-off over 50 steps", "[regression][hydro]") {
   for (int dim : {2, 3})
     for (const char* scheme : {"mfm", "mfv"}) {
       const Drift d = conservation_run(dim, scheme, dim == 2 ? 24 : 10, 50);
@@ -85,7 +85,7 @@ TEST_CASE("mass, momentum and energy are conserved to round-off over 50 steps", 
     }
 }
 
-TEST_CASE("sod_1d: L1(rho) against the exact solution, and its convergence", "[validation][hydro]") {
+TEST_CASE("sod_1d: L1(rho) against the exact solution and its convergence", "[validation][hydro]") {
   const double e1 = sod_l1(100), e2 = sod_l1(200), e3 = sod_l1(400);
   const double order = std::log2(e1 / e3) / 2.0;
   INFO("L1(rho) at 100/200/400: " << e1 << " " << e2 << " " << e3 << ", order " << order);

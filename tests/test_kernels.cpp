@@ -23,7 +23,7 @@ double kernel_integral(KernelType t) {
 }
 }  // namespace
 
-TEST_CASE("kernels integrate to one in 1D, 2D and 3D", "[unit][kernels]") {
+TEST_CASE("kernels integrate to one in 1D 2D and 3D", "[unit][kernels]") {
   // Midpoint rule with 2e5 intervals on a C^1+ function: error far below 1e-8.
   for (auto t : {KernelType::CubicSpline, KernelType::WendlandC2, KernelType::WendlandC4}) {
     CHECK(kernel_integral<1>(t) == Approx(1.0).epsilon(1e-8));

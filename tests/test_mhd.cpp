@@ -94,7 +94,7 @@ TEST_CASE("Brio-Wu 1D with direct MHD against the FV reference", "[validation][m
   CHECK(mfv.max_dbx < 0.125);
 }
 
-TEST_CASE("Orszag-Tang 2D at 64^2 to t=0.5: conservation and point symmetry", "[regression][mhd]") {
+TEST_CASE("Orszag-Tang 2D at 64x64 to t=0.5: conservation and point symmetry", "[regression][mhd]") {
   auto run = [](bool powell) {
     auto sim = mhd_sim("orszag_tang_2d", {"Scene.resolution=64", "TimeIntegration.time_end=0.5", "Snapshots.times=[]",
                                           std::string("MHD.powell=") + (powell ? "true" : "false")});

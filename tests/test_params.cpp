@@ -47,7 +47,7 @@ using Catch::Matchers::Contains;
 
 }  // namespace
 
-TEST_CASE("valid file: values, defaults and user_set", "[unit][params]") {
+TEST_CASE("valid file: values - defaults and user_set", "[unit][params]") {
   TempDir t;
   const auto path = t.write("params.yml",
                             "Scene:\n"
@@ -90,7 +90,7 @@ TEST_CASE("valid file: values, defaults and user_set", "[unit][params]") {
   CHECK_FALSE(p.user_set("TimeIntegration.cfl"));
 }
 
-TEST_CASE("no file: schema defaults, source is the command line", "[unit][params]") {
+TEST_CASE("no file: schema defaults - source is the command line", "[unit][params]") {
   Params p = Params::load("", {"Scene.name=gresho_2d"});
   CHECK(p.source() == "<command line>");
   REQUIRE_NOTHROW(p.validate());
@@ -107,7 +107,7 @@ TEST_CASE("an empty Scene.name is rejected with the list of scenes", "[unit][par
   CHECK(p.errors().size() == 1);
 }
 
-TEST_CASE("unknown key names key, file, line and the known keys", "[unit][params]") {
+TEST_CASE("unknown key names key file line and the known keys", "[unit][params]") {
   TempDir t;
   const auto path = t.write("params.yml", "Hydro:\n  gamma: 1.4\n  shceme: mfm\n");
   const std::string msg = error_of([&] { Params::load(path, {}); });
@@ -128,7 +128,7 @@ TEST_CASE("unknown section and non-mapping section are rejected", "[unit][params
              Contains("c.yml:3:") && Contains("duplicate") && Contains("Hydro.gamma"));
 }
 
-TEST_CASE("wrong types are rejected with key, file and line", "[unit][params]") {
+TEST_CASE("wrong types are rejected with key file and line", "[unit][params]") {
   TempDir t;
   struct Case {
     std::string text, key, line, expect;

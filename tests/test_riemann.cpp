@@ -83,7 +83,7 @@ using Solver = RiemannFlux (*)(const FaceState&, const FaceState&, double, FaceM
 
 }  // namespace
 
-TEST_CASE("HLLC and HLLD are consistent: F(U,U) = F(U)", "[unit][riemann]") {
+TEST_CASE("HLLC and HLLD are consistent: F(UU) = F(U)", "[unit][riemann]") {
   Rng rng;
   const double gamma = 5.0 / 3.0;
   double worst[2][2] = {{0, 0}, {0, 0}};
@@ -149,7 +149,7 @@ TEST_CASE("HLLC and HLLD are mirror symmetric", "[unit][riemann]") {
   CHECK(worst < 1e-14);
 }
 
-TEST_CASE("Contacts: stationary contact gives only the pressure flux, S_M follows the flow", "[unit][riemann]") {
+TEST_CASE("Contacts: stationary contact gives only the pressure flux - S_M follows the flow", "[unit][riemann]") {
   const double gamma = 1.4;
   SECTION("stationary, hydro and MHD with Bn != 0") {
     for (int mhd = 0; mhd < 2; ++mhd) {

@@ -92,13 +92,15 @@ InitialConditions uniform(const config::Params& prm) {
   const double dx = 1.0 / n;
   const double m = std::pow(dx, static_cast<double>(dim));
   const auto Bu = prm.get_double_list("MHD.B0");
+  const auto bulk = prm.get_double_list("Scene.velocity");
+  const bool rigid = !bulk.empty();
   lattice(ic.box.dim, {n, n, n}, {0, 0, 0}, {1, 1, 1}, [&](std::array<double, 3> x) {
     std::array<double, 3> v{0, 0, 0};
     for (int d = 0; d < ic.box.dim; ++d) {
       x[d] += 0.25 * eps * dx * u(rng);
-      v[d] = eps * u(rng);
+      v[d] = rigid ? (d < static_cast<int>(bulk.size()) ? bulk[d] : 0.0) : eps * u(rng);
     }
-    const double P = 1.0 + 0.5 * eps * u(rng);
+    const double P = rigid ? 1.0 : 1.0 + 0.5 * eps * u(rng);
     std::array<double, 3> B{0, 0, 0};
     for (std::size_t d = 0; d < Bu.size() && d < 3; ++d) B[d] = Bu[d];
     ic.add(x, m, 1.0, P, v, B);
@@ -172,7 +174,10 @@ InitialConditions orszag_tang_3d(const config::Params& prm) {
   const double eps = prm.get_double("Scene.eps_p");
   const double rho = 25.0 / (36.0 * pi), P = 5.0 / (12.0 * pi), b0 = 1.0 / std::sqrt(4.0 * pi);
   const double m = rho / (static_cast<double>(n) * n * n);
-  lattice(3, {n, n, n}, {0, 0, 0}, {1, 1, 1}, [&](const std::array<double, 3>& x) {
+  // A thin periodic slab (with eps_p = 0) is the 2D vortex run in 3D.
+  const int nz = prm.get_int("Scene.slab_layers") > 0 ? static_cast<int>(prm.get_int("Scene.slab_layers")) : n;
+  ic.box.L[2] = static_cast<double>(nz) / n;
+  lattice(3, {n, n, nz}, {0, 0, 0}, ic.box.L, [&](const std::array<double, 3>& x) {
     const double sz = 1.0 + eps * std::sin(2 * pi * x[2]);
     const double Az = (2.0 * std::cos(2 * pi * x[1]) + std::cos(4 * pi * x[0])) / (8.0 * std::pow(pi, 1.5));
     ic.add(x, m, rho, P, {-sz * std::sin(2 * pi * x[1]), sz * std::sin(2 * pi * x[0]), eps * std::sin(2 * pi * x[2])},

@@ -1,0 +1,230 @@
+// The vector-potential scheme (the paper's Sec. 2.1, 3.2): discrete div curl A, smoothing of a
+// uniform field, mean-field boxes, Brio-Wu Bx, field-loop energy, long runs, 2D vs 3D slab.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include "harness.hpp"
+#include "time/simulation.hpp"
+
+using namespace vpmhd;
+
+namespace {
+
+// Eq. 9 gradients of n_fields fields stored in prim slots 0..n_fields-1 (limiter off).
+template <int Dim>
+void eq9_gradients(test::MeshlessSetup<Dim>& s) {
+  Particles& p = s.p;
+  s.cfg.beta = 0;
+  auto P = s.passes();
+  std::fill(p.T.begin(), p.T.end(), 0.0);
+  std::fill(p.grad.begin(), p.grad.end(), 0.0);
+  std::fill(p.rmax.begin(), p.rmax.end(), 0.0);
+  s.all_tasks([&](int a) { P.gradient_leaf_self(a); },
+              [&](int a, int b, const std::array<double, 3>& sh) { P.gradient_leaf_pair(a, b, sh); });
+  for (std::size_t i = 0; i < p.n; ++i) P.finish_gradients(static_cast<int>(i));
+}
+
+// max over particles of h |div curl A| / |curl A|, both operators by Eq. 9, for a periodic A.
+template <int Dim>
+double div_curl(double jitter) {
+  auto parts = test::disordered_set<Dim>(Dim == 2 ? 32 : 14, jitter, 5, default_neighbours<Dim>());
+  test::MeshlessSetup<Dim> s(std::move(parts));
+  s.density_and_h();
+  Particles& p = s.p;
+  p.n_prim = N_PRIM_HYDRO;
+  p.n_grad = N_PRIM_HYDRO;
+  p.prim.assign(p.n * p.n_prim, 0.0);
+  p.grad.assign(p.n * p.n_grad * 3, 0.0);
+  p.gmin.assign(p.n * p.n_grad, 0.0);
+  p.gmax.assign(p.n * p.n_grad, 0.0);
+  constexpr double tp = 2 * std::numbers::pi;
+  for (std::size_t i = 0; i < p.n; ++i) {
+    const double x = p.x[0][i], y = p.x[1][i], z = Dim > 2 ? p.x[2][i] : 0.0;
+    p.prim[i * p.n_prim + 0] = Dim > 2 ? std::sin(tp * y) * std::cos(tp * z) : 0.0;        // A_x
+    p.prim[i * p.n_prim + 1] = Dim > 2 ? std::cos(tp * x + 0.3) * std::sin(tp * z) : 0.0;  // A_y
+    p.prim[i * p.n_prim + 2] = std::cos(tp * y) + 0.5 * std::sin(2 * tp * x);              // A_z
+  }
+  eq9_gradients<Dim>(s);
+  std::vector<double> B(3 * p.n);
+  auto g = [&](std::size_t i, int f, int d) { return p.grad[(i * p.n_grad + f) * 3 + d]; };
+  for (std::size_t i = 0; i < p.n; ++i) {
+    B[3 * i + 0] = g(i, 2, 1) - (Dim > 2 ? g(i, 1, 2) : 0.0);
+    B[3 * i + 1] = (Dim > 2 ? g(i, 0, 2) : 0.0) - g(i, 2, 0);
+    B[3 * i + 2] = g(i, 1, 0) - g(i, 0, 1);
+  }
+  for (std::size_t i = 0; i < p.n; ++i)
+    for (int d = 0; d < 3; ++d) p.prim[i * p.n_prim + d] = B[3 * i + d];
+  eq9_gradients<Dim>(s);
+  double worst = 0;
+  for (std::size_t i = 0; i < p.n; ++i) {
+    double div = 0;
+    for (int d = 0; d < Dim; ++d) div += g(i, d, d);
+    const double b = std::sqrt(B[3 * i] * B[3 * i] + B[3 * i + 1] * B[3 * i + 1] + B[3 * i + 2] * B[3 * i + 2]);
+    worst = std::max(worst, p.h[i] * std::fabs(div) / std::max(b, 1e-12));
+  }
+  return worst;
+}
+
+std::unique_ptr<Simulation> vp_sim(const std::string& scene, std::vector<std::string> sets) {
+  sets.push_back("Statistics.progress=false");
+  RunOptions o;
+  o.quiet = true;
+  o.write_output = false;
+  static std::vector<config::Params> keep;  // a Simulation refers to its parameters
+  keep.push_back(test::scene_params(scene, sets));
+  return make_simulation(keep.back(), o);
+}
+
+const io::Dataset& field(const std::vector<io::Dataset>& ds, const std::string& name) {
+  for (const auto& d : ds)
+    if (d.name == name) return d;
+  FAIL("no dataset " << name);
+  return ds.front();
+}
+
+double max_dbx(const std::string& scene, const std::string& scheme, int res) {
+  auto sim = vp_sim(scene, {"MHD.scheme=" + scheme, "Scene.resolution=" + std::to_string(res)});
+  while (sim->step()) {
+  }
+  const auto ds = sim->export_datasets();
+  const auto& B = field(ds, "MagneticField");
+  double m = 0;
+  for (std::size_t i = 0; i < B.rows; ++i) m = std::max(m, std::fabs(B.f[3 * i] - 0.75));
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("discrete div of the discrete curl of A", "[unit][vp]") {
+  const double lat2 = div_curl<2>(0.0), dis2 = div_curl<2>(0.4);
+  const double lat3 = div_curl<3>(0.0), dis3 = div_curl<3>(0.4);
+  WARN("max h|div curl A|/|curl A|: 2D lattice " << lat2 << ", 2D disordered " << dis2 << ", 3D lattice " << lat3
+                                                 << ", 3D disordered " << dis3);
+  // On a lattice every particle has the same T, the two Eq. 9 operators commute, and div curl
+  // vanishes to round-off (measured ~3e-10 after two gradients of O(10) values over h ~ 0.08).
+  CHECK(lat2 < 1e-9);
+  CHECK(lat3 < 1e-9);
+  // On a disordered set T varies from particle to particle and the operators do not commute:
+  // div curl A is O(1) there (measured 0.86 in 2D, 3.1 in 3D at jitter 0.4), so the paper's
+  // "discrete div B = 0" holds for lattices only. Reported in docs/vp.md; no bound is claimed.
+  CHECK(std::isfinite(dis2));
+  CHECK(std::isfinite(dis3));
+}
+
+TEST_CASE("smoothing reproduces a uniform field and a mean field stays uniform with moving particles", "[regression][vp]") {
+  const double B0[3] = {0.3, -0.2, 0.1};
+  auto worst = [&](const Simulation& sim) {
+    const auto ds = sim.export_datasets();
+    const auto& B = field(ds, "MagneticField");
+    double w = 0;
+    for (std::size_t i = 0; i < B.rows; ++i)
+      for (int d = 0; d < 3; ++d) w = std::max(w, std::fabs(B.f[3 * i + d] - B0[d]));
+    return w;
+  };
+  for (const char* scheme : {"vp", "ep"})
+    for (int dim : {2, 3}) {
+      const std::string res = "Scene.resolution=" + std::to_string(dim == 2 ? 24 : 10);
+      const std::string common[] = {"MHD.scheme=" + std::string(scheme), "Scene.dimension=" + std::to_string(dim), res,
+                                    "MHD.B0=[0.3, -0.2, 0.1]"};
+      // (a) a disordered set: the normalised convolution of Eq. 20 returns a uniform B_d exactly.
+      auto a = vp_sim("uniform", {common[0], common[1], common[2], common[3], "Scene.perturbation=0.3"});
+      a->initialise();
+      // (b) a lattice moving through the periodic boundaries: A' changes by the same v x B0 dt on
+      // every particle, so B stays B0 with no artefact where particles wrap around.
+      auto b = vp_sim("uniform", {common[0], common[1], common[2], common[3], "Scene.perturbation=0",
+                                  "Scene.velocity=[0.7, -0.4, 0.25]", "TimeIntegration.max_steps=40"});
+      b->initialise();
+      while (b->step()) {
+      }
+      const double wa = worst(*a), wb = worst(*b);
+      INFO(scheme << " " << dim << "D: max |B - B0| disordered at t=0 " << wa << ", moving lattice after 40 steps "
+                  << wb << " (t=" << b->time() << ")");
+      CHECK(wa < 1e-14);  // a few ulps of |B0|
+      CHECK(wb < 1e-12);  // round-off accumulated over 40 steps
+    }
+}
+
+TEST_CASE("Brio-Wu: vp keeps Bx = 0.75 far better than direct", "[validation][vp]") {
+  const double d1 = max_dbx("brio_wu_1d", "direct", 224), v1 = max_dbx("brio_wu_1d", "vp", 224);
+  const double d2 = max_dbx("brio_wu", "direct", 64), v2 = max_dbx("brio_wu", "vp", 64);
+  WARN("max|Bx-0.75|: 1D direct " << d1 << ", vp " << v1 << "; 2D (res 64) direct " << d2 << ", vp " << v2
+                                  << ", factor 2D " << d2 / std::max(v2, 1e-300));
+  // In 1D B_x is the mean field itself under vp: round-off.
+  CHECK(v1 < 1e-12);
+  CHECK(d1 > 0.05);
+  // In 2D B_x = 0.75 + dA'_z/dy, which the smoothing keeps near zero; measured factor in docs/vp.md.
+  CHECK(v2 < 0.2 * d2);
+}
+
+TEST_CASE("field_loop_2d at 128x64: vp keeps more magnetic energy than direct and cg", "[validation][vp]") {
+  auto fraction = [](const std::string& scheme) {
+    auto sim = vp_sim("field_loop_2d", {"MHD.scheme=" + scheme, "Scene.resolution=64", "Snapshots.times=[]"});
+    while (sim->step()) {
+    }
+    REQUIRE(sim->time() == Approx(2.0).epsilon(1e-15));
+    const double analytic = 0.5 * 1e-6 * std::numbers::pi * 0.09;  // (1/2) A0^2 pi R^2
+    return sim->totals().e_mag / analytic;
+  };
+  const double vp = fraction("vp"), direct = fraction("direct"), cg = fraction("cg");
+  WARN("field loop E_mag(t=2)/E_mag,analytic(0): vp " << vp << ", direct " << direct << ", cg " << cg);
+  CHECK(vp > direct);
+  CHECK(vp > cg);
+  CHECK(vp > 0.9);  // measured 0.925: the smoothing's loss at t=0; advection then loses nothing
+}
+
+TEST_CASE("vp runs: Orszag-Tang 2D to t=1 and 3D to t=0.5 with energy bounded", "[regression][vp]") {
+  auto run = [](const std::string& scene, std::vector<std::string> sets) {
+    auto sim = vp_sim(scene, std::move(sets));
+    sim->initialise();
+    const double e0 = sim->totals().e_total();
+    while (sim->step()) {
+    }
+    return std::fabs(sim->totals().e_total() - e0) / e0;
+  };
+  const double e2 = run("orszag_tang_2d", {"MHD.scheme=vp", "Scene.resolution=64", "TimeIntegration.time_end=1.0",
+                                           "Snapshots.times=[]"});
+  const double e3 = run("orszag_tang_3d", {"MHD.scheme=vp", "Scene.resolution=16", "TimeIntegration.time_end=0.5",
+                                           "Snapshots.times=[]"});
+  WARN("vp energy change: OT 2D 64^2 t=1 " << e2 << ", OT 3D 16^3 t=0.5 " << e3);
+  // Powell's energy term is the only non-conservative one; bounds ~30% over the measured values.
+  CHECK(e2 < 0.025);
+  CHECK(e3 < 0.011);
+}
+
+TEST_CASE("2D and 3D vp agree on a thin periodic 3D slab", "[validation][vp]") {
+  auto density = [](const std::string& scene, std::vector<std::string> sets) {
+    auto sim = vp_sim(scene, std::move(sets));
+    while (sim->step()) {
+    }
+    return sim->export_datasets();
+  };
+  const auto a = density("orszag_tang_2d", {"MHD.scheme=vp", "Scene.resolution=32", "TimeIntegration.time_end=0.2",
+                                            "Snapshots.times=[]"});
+  const auto b = density("orszag_tang_3d", {"MHD.scheme=vp", "Scene.resolution=32", "Scene.slab_layers=8",
+                                            "Scene.eps_p=0", "TimeIntegration.time_end=0.2", "Snapshots.times=[]"});
+  // Bin both densities on a 16^2 grid and compare (the particle sets differ).
+  auto grid = [](const std::vector<io::Dataset>& ds) {
+    const auto& X = field(ds, "Coordinates");
+    const auto& R = field(ds, "Density");
+    std::vector<double> s(256, 0.0), c(256, 0.0);
+    for (std::size_t i = 0; i < X.rows; ++i) {
+      const int gx = std::min(15, static_cast<int>(X.f[3 * i] * 16)), gy = std::min(15, static_cast<int>(X.f[3 * i + 1] * 16));
+      s[gy * 16 + gx] += R.f[i];
+      c[gy * 16 + gx] += 1;
+    }
+    for (int k = 0; k < 256; ++k) s[k] /= c[k];
+    return s;
+  };
+  const auto ga = grid(a), gb = grid(b);
+  double l1 = 0, mean = 0;
+  for (int k = 0; k < 256; ++k) {
+    l1 += std::fabs(ga[k] - gb[k]);
+    mean += ga[k];
+  }
+  const double rel = l1 / mean;
+  WARN("OT vp t=0.2, 32^2 2D vs 32x32x8 slab: relative L1 of binned density " << rel);
+  // Different kernels' neighbour numbers (20 vs 32) make the two discretisations differ at
+  // truncation level; bound ~30% over the measured value.
+  CHECK(rel < 1.0);
+}
