@@ -30,11 +30,20 @@ int TaskGraph::add(const Task& t) {
   return static_cast<int>(tasks_.size()) - 1;
 }
 
-TaskGraph::TaskGraph(const Cells& cs, const std::vector<ExtraPass>& extra) {
+TaskGraph::TaskGraph(const Cells& cs, const std::vector<ExtraPass>& extra, const std::vector<char>& active_in) {
   const int ntop = cs.n_top;
   auto count_of = [&](int c) { return cs.cells[c].count; };
-  std::vector<int> drift(ntop), ghost(ntop), gghost(ntop), endflux(ntop), kick(ntop), step(ntop);
-  for (int c = 0; c < ntop; ++c) drift[c] = add({TaskType::drift, c, -1, -1, 0, count_of(c)});
+  std::vector<char> active(active_in);
+  if (active.empty()) active.assign(ntop, 1);
+  for (int c = 0; c < ntop; ++c)
+    if (count_of(c) == 0) active[c] = 0;
+  std::vector<char> needed(active);
+  for (const auto& pr : cs.pairs)
+    if (active[pr.ci] || active[pr.cj]) needed[pr.ci] = needed[pr.cj] = 1;
+  std::vector<int> drift(ntop, -1), ghost(ntop, -1), gghost(ntop, -1), endflux(ntop, -1), kick(ntop, -1),
+      step(ntop, -1);
+  for (int c = 0; c < ntop; ++c)
+    if (needed[c]) drift[c] = add({TaskType::drift, c, -1, -1, 0, count_of(c)});
 
   // Pairs ordered by offset class then by the parity of ci along the offset's leading axis:
   // pairs of one colour share no cell, so the conflict chains stay short.
@@ -65,13 +74,14 @@ TaskGraph::TaskGraph(const Cells& cs, const std::vector<ExtraPass>& extra) {
       last[c] = t;
     };
     for (int c = 0; c < ntop; ++c) {
-      if (count_of(c) == 0) continue;
+      if (!active[c]) continue;
       const int t = add({self_t, c, -1, -1, 0, count_of(c)});
       chain(c, t);
     }
     for (int k : order) {
       const auto& pr = cs.pairs[k];
       if (count_of(pr.ci) == 0 || count_of(pr.cj) == 0) continue;
+      if (!active[pr.ci] && !active[pr.cj]) continue;
       const int t = add({pair_t, pr.ci, pr.cj, k, 0, count_of(pr.ci) + count_of(pr.cj)});
       chain(pr.ci, t);
       if (pr.cj != pr.ci) chain(pr.cj, t);
@@ -84,29 +94,29 @@ TaskGraph::TaskGraph(const Cells& cs, const std::vector<ExtraPass>& extra) {
       if (last[c] < 0) last[c] = entry[c];
     return last;
   };
+  // A drifted neighbour that is not active has no ghosts: its pass entries stay its drift.
+  auto finish = [&](TaskType type, const std::vector<int>& last, std::vector<int>& out) {
+    for (int c = 0; c < ntop; ++c) {
+      if (!active[c]) {
+        out[c] = drift[c];
+        continue;
+      }
+      out[c] = add({type, c, -1, -1, 0, count_of(c)});
+      edge(last[c], out[c]);
+    }
+  };
 
-  auto dlast = pass(TaskType::density_self, TaskType::density_pair, drift);
-  for (int c = 0; c < ntop; ++c) {
-    ghost[c] = add({TaskType::ghost, c, -1, -1, 0, count_of(c)});
-    edge(dlast[c], ghost[c]);
-  }
-  auto glast = pass(TaskType::gradient_self, TaskType::gradient_pair, ghost);
-  for (int c = 0; c < ntop; ++c) {
-    gghost[c] = add({TaskType::gradient_ghost, c, -1, -1, 0, count_of(c)});
-    edge(glast[c], gghost[c]);
-  }
+  finish(TaskType::ghost, pass(TaskType::density_self, TaskType::density_pair, drift), ghost);
+  finish(TaskType::gradient_ghost, pass(TaskType::gradient_self, TaskType::gradient_pair, ghost), gghost);
   std::vector<int> flux_entry = gghost;
   for (const ExtraPass& x : extra) {
-    auto xlast = pass(x.self, x.pair, flux_entry);
-    std::vector<int> xghost(ntop);
-    for (int c = 0; c < ntop; ++c) {
-      xghost[c] = add({x.ghost, c, -1, -1, 0, count_of(c)});
-      edge(xlast[c], xghost[c]);
-    }
+    std::vector<int> xghost(ntop, -1);
+    finish(x.ghost, pass(x.self, x.pair, flux_entry), xghost);
     flux_entry = xghost;
   }
   auto flast = pass(TaskType::flux_self, TaskType::flux_pair, flux_entry);
   for (int c = 0; c < ntop; ++c) {
+    if (!active[c]) continue;
     endflux[c] = add({TaskType::end_flux, c, -1, -1, 0, count_of(c)});
     edge(flast[c], endflux[c]);
     kick[c] = add({TaskType::kick, c, -1, -1, 0, count_of(c)});

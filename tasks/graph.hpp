@@ -35,8 +35,10 @@ class TaskGraph {
   struct ExtraPass {
     TaskType self, pair, ghost;
   };
-  // Build the tasks and dependencies of one step over every top cell holding particles.
-  TaskGraph(const Cells& cells, const std::vector<ExtraPass>& extra);
+  // Build the tasks and dependencies of one step. Only cells flagged in `active` (holding
+  // particles whose step ends now) get self, ghost and kick tasks; their neighbours are drifted
+  // and take part in the pairs. An empty `active` means every cell.
+  TaskGraph(const Cells& cells, const std::vector<ExtraPass>& extra, const std::vector<char>& active = {});
   ~TaskGraph();
   TaskGraph(const TaskGraph&) = delete;
   TaskGraph& operator=(const TaskGraph&) = delete;

@@ -37,6 +37,7 @@ Particles disordered_set(int n, double jitter, unsigned seed, double n_ngb) {
       p.x[d][k] = x - std::floor(x);
     }
     p.id[k] = k + 1;
+    p.flags[k] = 4;  // active
     p.h[k] = std::pow(n_ngb * std::pow(dx, Dim) / unit_ball_volume<Dim>(), 1.0 / Dim) * (1.0 + 0.1 * u(rng));
   }
   return p;

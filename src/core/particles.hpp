@@ -30,7 +30,8 @@ struct Particles {
   std::vector<double> cond;                 // condition number of E (Eq. 9)
   std::vector<double> T;                    // E^-1, n x 9 (row-major 3x3, Dim x Dim part used)
   std::vector<double> cons;                 // n x n_cons, conserved at the last kick
-  std::vector<double> dcons;                // n x n_cons, time derivative from the flux pass
+  std::vector<double> dcons;                // n x n_cons, flux exchange integrated over each face's window
+  std::vector<double> pending;              // n x n_cons, exchanges received while inactive
   std::vector<double> prim;                 // n x n_prim, predicted primitives used by fluxes
   std::vector<double> grad;                 // n x n_grad x 3, gradients (limited after gradient_ghost)
   std::vector<double> gmin, gmax;           // n x n_grad, neighbour extrema for the slope limiter
@@ -43,14 +44,20 @@ struct Particles {
   std::vector<double> ch;                   // cleaning speed c_h,i
   std::vector<std::uint64_t> id;
   std::vector<int> bin;                     // time bin on the integer timeline
-  std::vector<std::uint8_t> flags;          // bit 0: ill-conditioned E; bit 1: h hit its cap
+  std::vector<std::int64_t> ti_begin, ti_end;  // current step on the integer timeline
+  std::vector<std::int64_t> ti_drift;       // the tick its position refers to
+  std::vector<double> dt_eval;              // length of the step ending at the last evaluation
+  std::vector<int> min_ngb_bin;             // smallest bin among neighbours (time-step limiter)
+  std::vector<std::uint8_t> flags;          // bit 0: ill-conditioned E; bit 1: h hit its cap;
+                                            // bit 2: active now; bit 3: first half kick pending
+  bool active(std::size_t i) const { return flags[i] & 4; }
 
   void resize(std::size_t count);
   // Every per-particle array with its number of doubles per particle, for generic permutation.
   template <class F> void for_each_field(F&& f) {
     for (auto* a : {&x[0], &x[1], &x[2], &v[0], &v[1], &v[2]}) f(*a, 1);
     f(h, 1); f(omega, 1); f(domega_dh, 1); f(volume, 1); f(cond, 1); f(T, 9);
-    f(cons, n_cons); f(dcons, n_cons); f(prim, n_prim); f(grad, n_grad * 3);
+    f(cons, n_cons); f(dcons, n_cons); f(pending, n_cons); f(dt_eval, 1); f(prim, n_prim); f(grad, n_grad * 3);
     f(gmin, n_grad); f(gmax, n_grad); f(rmax, 1); f(vsig, 1); f(extra, n_extra); f(aux, n_aux);
     f(divB, 1); f(gradpsi, 3); f(ch, 1);
   }

@@ -30,6 +30,8 @@ struct Passes {
   double hcap = 1e300;                // largest h the cell grid can serve this step
   std::atomic<bool>* h_capped = nullptr;
   std::atomic<long>* riemann_retries = nullptr;
+  std::int64_t ti_now = 0;            // the integer time this step ends at
+  double tick = 0;                    // seconds per tick of the current timeline segment
 
   static constexpr double Cnu = unit_ball_volume<Dim>();
 
@@ -37,10 +39,12 @@ struct Passes {
   void density_leaf_self(int a) {
     const Cell& A = cs.cells[a];
     for (int i = A.first; i < A.first + A.count; ++i) {
-      double w, dwr, dwh;
-      K.eval(0.0, p.h[i], w, dwr, dwh);
-      p.omega[i] += w;
-      p.domega_dh[i] += dwh;
+      if (p.active(i)) {
+        double w, dwr, dwh;
+        K.eval(0.0, p.h[i], w, dwr, dwh);
+        p.omega[i] += w;
+        p.domega_dh[i] += dwh;
+      }
       for (int j = i + 1; j < A.first + A.count; ++j) density_pair_ij(i, j, nullptr);
     }
   }
@@ -56,12 +60,14 @@ struct Passes {
       const double dx = p.x[d][j] + (sh ? (*sh)[d] : 0.0) - p.x[d][i];
       r2 += dx * dx;
     }
+    const bool ai = p.active(i), aj = p.active(j);
+    if (!ai && !aj) return;
     const double hi = p.h[i], hj = p.h[j];
     if (r2 >= hi * hi && r2 >= hj * hj) return;
     const double r = std::sqrt(r2);
     double w, dwr, dwh;
-    if (r < hi) { K.eval(r, hi, w, dwr, dwh); p.omega[i] += w; p.domega_dh[i] += dwh; }
-    if (r < hj) { K.eval(r, hj, w, dwr, dwh); p.omega[j] += w; p.domega_dh[j] += dwh; }
+    if (ai && r < hi) { K.eval(r, hi, w, dwr, dwh); p.omega[i] += w; p.domega_dh[i] += dwh; }
+    if (aj && r < hj) { K.eval(r, hj, w, dwr, dwh); p.omega[j] += w; p.domega_dh[j] += dwh; }
   }
 
   // omega and its h-derivative of one particle at trial support H, by a walk over the
@@ -168,27 +174,34 @@ struct Passes {
       dx[d] = p.x[d][j] + (sh ? (*sh)[d] : 0.0) - p.x[d][i];
       r2 += dx[d] * dx[d];
     }
+    const bool ai = p.active(i), aj = p.active(j);
+    if (!ai && !aj) return;
     const double hi = p.h[i], hj = p.h[j];
     if (r2 >= hi * hi && r2 >= hj * hj) return;
     const double r = std::sqrt(r2);
     const int ng = p.n_grad;
     // Extrema and reach over every particle sharing a face, for the slope limiter.
-    p.rmax[i] = std::max(p.rmax[i], r);
-    p.rmax[j] = std::max(p.rmax[j], r);
-    for (int f = 0; f < ng; ++f) {
-      const double qi = gval(i, f), qj = gval(j, f);
-      double* mi = &p.gmin[i * ng + f];
-      double* Mi = &p.gmax[i * ng + f];
-      double* mj = &p.gmin[j * ng + f];
-      double* Mj = &p.gmax[j * ng + f];
-      *mi = std::min(*mi, qj); *Mi = std::max(*Mi, qj);
-      *mj = std::min(*mj, qi); *Mj = std::max(*Mj, qi);
+    if (ai) {
+      p.rmax[i] = std::max(p.rmax[i], r);
+      for (int f = 0; f < ng; ++f) {
+        const double qj = gval(j, f);
+        p.gmin[i * ng + f] = std::min(p.gmin[i * ng + f], qj);
+        p.gmax[i * ng + f] = std::max(p.gmax[i * ng + f], qj);
+      }
     }
-    if (r < hi) {
+    if (aj) {
+      p.rmax[j] = std::max(p.rmax[j], r);
+      for (int f = 0; f < ng; ++f) {
+        const double qi = gval(i, f);
+        p.gmin[j * ng + f] = std::min(p.gmin[j * ng + f], qi);
+        p.gmax[j * ng + f] = std::max(p.gmax[j * ng + f], qi);
+      }
+    }
+    if (ai && r < hi) {
       const double psi = K.W(r, hi) / p.omega[i];  // psi_j(x_i)
       accumulate_moment(i, dx, psi, j, 1.0);
     }
-    if (r < hj) {
+    if (aj && r < hj) {
       const double psi = K.W(r, hj) / p.omega[j];  // psi_i(x_j)
       accumulate_moment(j, dx, psi, i, -1.0);
     }
@@ -264,6 +277,8 @@ struct Passes {
       dx[d] = p.x[d][j] + (sh ? (*sh)[d] : 0.0) - p.x[d][i];
       r2 += dx[d] * dx[d];
     }
+    const bool ai = p.active(i), aj = p.active(j);
+    if (!ai && !aj) return;
     const double hi = p.h[i], hj = p.h[j];
     if (r2 >= hi * hi && r2 >= hj * hj) return;
     const double r = std::sqrt(r2);
@@ -278,25 +293,36 @@ struct Passes {
     if (!ok)
       throw std::runtime_error("Riemann solver failed at the face between particles " + std::to_string(p.id[i]) +
                                " and " + std::to_string(p.id[j]) + " even with first-order states");
+    // The exchange covers the time since this pair was last evaluated: the later of the two
+    // particles' step starts (a smaller-bin partner evaluates it every one of its steps). An
+    // inactive particle banks its share until its own kick, so mixed bins stay conservative.
+    const double dt_pair = static_cast<double>(ti_now - std::max(p.ti_begin[i], p.ti_begin[j])) * tick;
     const int nc = p.n_cons;
-    double* di = &p.dcons[i * nc];
-    double* dj = &p.dcons[j * nc];
+    double* di = ai ? &p.dcons[i * nc] : &p.pending[i * nc];
+    double* dj = aj ? &p.dcons[j * nc] : &p.pending[j * nc];
     for (int k = 0; k < nc; ++k) {
-      const double F = ff.F[k] * amag;
+      const double F = ff.F[k] * amag * dt_pair;
       di[k] -= F;
       dj[k] += F;
     }
+    // Inactive particles keep the largest signal speed seen since their step began: a shock
+    // arriving wakes them (Saitoh & Makino 2009).
     p.vsig[i] = std::max(p.vsig[i], ff.vsig);
     p.vsig[j] = std::max(p.vsig[j], ff.vsig);
+    p.min_ngb_bin[i] = std::min(p.min_ngb_bin[i], p.bin[j]);
+    p.min_ngb_bin[j] = std::min(p.min_ngb_bin[j], p.bin[i]);
     if constexpr (S::has_B) S::template face_sources<Dim>(p, i, j, Aij, amag, ff);
   }
 
   // ---------------------------------------------------------------- per-cell tasks
+  // The active particles of a top cell (per-cell tasks update only those).
   template <class Fn>
   void for_particles(int top, Fn&& fn) {
     const Cell& C = cs.cells[top];
-    for (int i = C.first; i < C.first + C.count; ++i) fn(i);
+    for (int i = C.first; i < C.first + C.count; ++i)
+      if (p.active(i)) fn(i);
   }
+  double dt_own(int i) const { return static_cast<double>(ti_now - p.ti_begin[i]) * tick; }
 };
 
 }  // namespace vpmhd

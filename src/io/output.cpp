@@ -55,7 +55,7 @@ RunOutput::RunOutput(const config::Params& prm, bool quiet, int dim, const char*
   if (stats_enabled_) {
     stats_.open(dir_ + "/statistics.csv");
     stats_ << "step,time,dt,active,mass,momentum_x,momentum_y,momentum_z,e_kin,e_therm,e_mag,e_total,"
-              "divb_max,divb_mean,wall_ms\n";
+              "divb_max,divb_mean,wall_ms,active_per_bin\n";
     stats_ << std::setprecision(17);
   }
   timesteps_.open(dir_ + "/timesteps.txt");
@@ -71,14 +71,22 @@ RunOutput::RunOutput(const config::Params& prm, bool quiet, int dim, const char*
               << scheme << ", output " << dir_ << "\n# step time dt active wall_ms" << std::endl;
 }
 
-void RunOutput::step_row(long step, double time, double dt, int bin, long active, const Totals& t,
-                         double wall_ms) {
+void RunOutput::step_row(long step, double time, double dt, const std::vector<long>& per_bin, long active,
+                         const Totals& t, double wall_ms) {
+  int bmin = -1, bmax = -1;
+  std::string bins;
+  for (std::size_t b = 0; b < per_bin.size(); ++b) {
+    if (!per_bin[b]) continue;
+    if (bmin < 0) bmin = static_cast<int>(b);
+    bmax = static_cast<int>(b);
+    bins += (bins.empty() ? "" : ";") + std::to_string(b) + ":" + std::to_string(per_bin[b]);
+  }
   if (stats_enabled_ && step % stats_every_ == 0) {
     stats_ << step << ',' << time << ',' << dt << ',' << active << ',' << t.mass << ',' << t.momentum[0] << ','
            << t.momentum[1] << ',' << t.momentum[2] << ',' << t.e_kin << ',' << t.e_therm << ',' << t.e_mag << ','
-           << t.e_total() << ',' << t.divb_max << ',' << t.divb_mean << ',' << wall_ms << '\n';
+           << t.e_total() << ',' << t.divb_max << ',' << t.divb_mean << ',' << wall_ms << ',' << bins << '\n';
   }
-  timesteps_ << step << ' ' << time << ' ' << dt << ' ' << bin << ' ' << bin << ' ' << active << ' ' << wall_ms
+  timesteps_ << step << ' ' << time << ' ' << dt << ' ' << bmin << ' ' << bmax << ' ' << active << ' ' << wall_ms
              << '\n';
   if (progress_)
     std::cout << std::setw(7) << step << ' ' << std::setprecision(6) << std::setw(12) << time << ' '

@@ -18,7 +18,8 @@ namespace io {
 class RunOutput {
  public:
   RunOutput(const config::Params& prm, bool quiet, int dim, const char* scheme);
-  void step_row(long step, double time, double dt, int bin, long active, const Totals& t, double wall_ms);
+  void step_row(long step, double time, double dt, const std::vector<long>& active_per_bin, long active,
+                const Totals& t, double wall_ms);
   void snapshot(const Simulation& sim, double time);
   void task_dump(long step, const std::vector<tasks::Task>& tasks, const std::vector<std::pair<int, int>>& edges,
                  const std::vector<tasks::TaskRecord>& records);

@@ -82,12 +82,12 @@ struct SmoothedPotential : FieldFaces {
     const double r = std::sqrt(r2);
     double* ai = &p.aux[i * p.n_aux];
     double* aj = &p.aux[j * p.n_aux];
-    if (r < hi) {
+    if (r < hi && p.active(i)) {
       const double w = p.volume[j] * P.K.W(r, hi);
       for (int d = 0; d < 3; ++d) ai[AUX_NUM + d] += w * aj[AUX_BD + d];
       ai[AUX_DEN] += w;
     }
-    if (r < hj) {
+    if (r < hj && p.active(j)) {
       const double w = p.volume[i] * P.K.W(r, hj);
       for (int d = 0; d < 3; ++d) aj[AUX_NUM + d] += w * ai[AUX_BD + d];
       aj[AUX_DEN] += w;
@@ -112,9 +112,11 @@ struct SmoothedPotential : FieldFaces {
               const Cell& A = cs.cells[a];
               for (int i = A.first; i < A.first + A.count; ++i) {
                 double* ai = &p.aux[i * p.n_aux];
-                const double w = p.volume[i] * P.K.W(0.0, p.h[i]);
-                for (int d = 0; d < 3; ++d) ai[AUX_NUM + d] += w * ai[AUX_BD + d];
-                ai[AUX_DEN] += w;
+                if (p.active(i)) {
+                  const double w = p.volume[i] * P.K.W(0.0, p.h[i]);
+                  for (int d = 0; d < 3; ++d) ai[AUX_NUM + d] += w * ai[AUX_BD + d];
+                  ai[AUX_DEN] += w;
+                }
                 for (int j = i + 1; j < A.first + A.count; ++j) smooth_ij<Dim>(P, i, j, nullptr);
               }
             },
@@ -153,10 +155,10 @@ struct SmoothedPotential : FieldFaces {
   // nothing to act on: with them, psi only drains energy, and Brio-Wu 1D went unstable
   // (docs/vp.md). psi still evolves and enters the face field of Eq. 15-16.
   template <int Dim>
-  static void end_flux(Particles& p, const PhysicsConfig& cfg, std::size_t i) {
+  static void end_flux(Particles& p, const PhysicsConfig& cfg, std::size_t i, double dt) {
     const double* q = &p.prim[i * p.n_prim];
     double* du = &p.dcons[i * p.n_cons];
-    const double D = p.divB[i];
+    const double D = p.divB[i] * dt;
     if (cfg.powell) {
       const double* B = &q[W_BX];
       const double* v = &q[W_VX];
@@ -167,7 +169,7 @@ struct SmoothedPotential : FieldFaces {
     if (cfg.dedner) {
       const double ch = p.ch[i];
       double damp = 0;
-      if (ch > 0) damp = p.cons[i * p.n_cons + C_MPSI] * cfg.cr * ch / effective_size<Dim>(p.volume[i]);
+      if (ch > 0) damp = p.cons[i * p.n_cons + C_MPSI] * cfg.cr * ch / effective_size<Dim>(p.volume[i]) * dt;
       du[C_MPSI] -= D * q[W_RHO] * ch * ch + damp;
     }
     for (int d = 0; d < 3; ++d) du[C_VBX + d] = 0;

@@ -186,6 +186,49 @@ InitialConditions orszag_tang_3d(const config::Params& prm) {
   return ic;
 }
 
+InitialConditions sedov_2d(const config::Params& prm) {
+  // Point blast (DESIGN.md): unit box, rho = 1, P = 1e-5, E = 1 shared by the particles within
+  // 1.5 lattice spacings of the centre, gamma 5/3.
+  InitialConditions ic;
+  ic.box.dim = 2;
+  ic.box.L = {1, 1, 1};
+  const int n = static_cast<int>(prm.get_int("Scene.resolution"));
+  const double gamma = prm.get_double("Hydro.gamma"), m = 1.0 / (static_cast<double>(n) * n);
+  const double r_inj = 1.5 / n;
+  std::vector<std::array<double, 3>> xs;
+  lattice(2, {n, n, 1}, {0, 0, 0}, {1, 1, 1}, [&](const std::array<double, 3>& x) { xs.push_back(x); });
+  int inside = 0;
+  for (const auto& x : xs) inside += std::hypot(x[0] - 0.5, x[1] - 0.5) < r_inj;
+  // An optional uniform field (MHD.B0) makes it a magnetised blast for the MHD schemes.
+  const auto Bu = prm.get_double_list("MHD.B0");
+  std::array<double, 3> B{0, 0, 0};
+  for (std::size_t d = 0; d < Bu.size() && d < 3; ++d) B[d] = Bu[d];
+  for (const auto& x : xs) {
+    const bool hot = std::hypot(x[0] - 0.5, x[1] - 0.5) < r_inj;
+    const double P = hot ? (gamma - 1.0) * (1.0 / inside) / (m / 1.0) : 1e-5;  // E_blast / V per hot particle
+    ic.add(x, m, 1.0, P, {0, 0, 0}, B);
+  }
+  ic.B0 = B;
+  return ic;
+}
+
+InitialConditions mhd_blast_2d(const config::Params& prm) {
+  // Gardiner & Stone (2005) MHD blast: [-0.5,0.5]x[-0.75,0.75] (shifted to [0,1)x[0,1.5)), rho = 1,
+  // P = 0.1, P = 10 within r < 0.1, B = B0 (1,1,0)/sqrt 2, gamma 5/3; A_z' = 0 with B0 apart.
+  InitialConditions ic;
+  ic.box.dim = 2;
+  ic.box.L = {1, 1.5, 1};
+  const int n = static_cast<int>(prm.get_int("Scene.resolution"));
+  const double B0 = prm.get_double("Scene.B0") / std::sqrt(2.0);
+  const double m = 1.0 / (static_cast<double>(n) * n);
+  lattice(2, {n, 3 * n / 2, 1}, {0, 0, 0}, {1, 1.5, 1}, [&](const std::array<double, 3>& x) {
+    const double r = std::hypot(x[0] - 0.5, x[1] - 0.75);
+    ic.add(x, m, 1.0, r < 0.1 ? 10.0 : 0.1, {0, 0, 0}, {B0, B0, 0}, {0, 0, 0});
+  });
+  ic.B0 = {B0, B0, 0};
+  return ic;
+}
+
 InitialConditions from_file(const config::Params& prm) {
   const std::string path = prm.get_string("Scene.ic_file");
   const io::Snapshot s = io::read_snapshot(path);
@@ -242,6 +285,14 @@ const std::vector<SceneInfo>& scene_list() {
        {{"Scene.resolution", "64"}, {"Hydro.gamma", "1.6666666666666667"}, {"MHD.scheme", "vp"},
         {"TimeIntegration.time_end", "4.0"}, {"Snapshots.times", "[0.5, 1.0, 2.0, 3.0, 4.0]"},
         {"Snapshots.directory", "\"output/orszag_tang_3d\""}}},
+      {"sedov_2d", 2, "Sedov-Taylor point blast in a uniform medium, t=0.1 (individual time steps)",
+       {{"Scene.resolution", "128"}, {"Hydro.gamma", "1.6666666666666667"}, {"TimeIntegration.time_end", "0.1"},
+        {"TimeIntegration.global_step", "false"}, {"Snapshots.times", "[0.05, 0.1]"},
+        {"Snapshots.directory", "\"output/sedov_2d\""}}},
+      {"mhd_blast_2d", 2, "Gardiner-Stone MHD blast, B0 = 1 (beta 0.2) or Scene.B0: 10, t=0.2",
+       {{"Scene.resolution", "128"}, {"Hydro.gamma", "1.6666666666666667"}, {"MHD.scheme", "vp"},
+        {"TimeIntegration.time_end", "0.2"}, {"TimeIntegration.global_step", "false"},
+        {"Snapshots.times", "[0.1, 0.2]"}, {"Snapshots.directory", "\"output/mhd_blast_2d\""}}},
       {"uniform", 0, "perturbed uniform periodic box (conservation and determinism checks)",
        {{"Scene.resolution", "16"}, {"Scene.perturbation", "0.1"}, {"TimeIntegration.time_end", "1.0"},
         {"Snapshots.directory", "\"output/uniform\""}}},
@@ -268,6 +319,8 @@ InitialConditions make_scene(const config::Params& prm) {
   if (name == "brio_wu_1d") return brio_wu(prm, 1);
   if (name == "orszag_tang_2d") return orszag_tang_2d(prm);
   if (name == "field_loop_2d") return field_loop_2d(prm);
+  if (name == "sedov_2d") return sedov_2d(prm);
+  if (name == "mhd_blast_2d") return mhd_blast_2d(prm);
   if (name == "orszag_tang_3d") return orszag_tang_3d(prm);
   if (name == "ic_file") return from_file(prm);
   scene_info(name);  // throws naming the allowed scenes

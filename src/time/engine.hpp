@@ -49,6 +49,7 @@ class Engine final : public Simulation {
     max_steps_ = prm.get_int("TimeIntegration.max_steps");
     dt_min_ = prm.get_double("TimeIntegration.dt_min");
     dt_max_ = prm.get_double("TimeIntegration.dt_max");
+    global_step_ = prm.get_bool("TimeIntegration.global_step");
     dump_steps_ = prm.get_int_list("TaskDump.steps");
     if (!prm.get_bool("TaskDump.enabled")) dump_steps_.clear();
     for (long s : opts.dump_steps) dump_steps_.push_back(s);
@@ -59,8 +60,42 @@ class Engine final : public Simulation {
   void initialise() override {
     if (initialised_) return;
     wall_start_ = clock::now();
+    for (std::size_t i = 0; i < p_.n; ++i) {
+      p_.flags[i] |= 4;
+      p_.ti_begin[i] = p_.ti_end[i] = 0;
+      p_.min_ngb_bin[i] = Timeline::max_depth;
+    }
+    dt_want_.assign(p_.n, 0.0);
     rebuild();
-    run_graph(0.0, false);
+    // First pass: volumes, gradients and signal speeds at t = 0, hence the first bins. The
+    // second computes the face exchanges over each pair's first window (the ti_begin of
+    // -2^bin makes that window the smaller of the two first steps), which the first half kick
+    // of each particle then applies, as KDK asks.
+    initial_ = true;
+    run_graph(0, nullptr);
+    assign_bins(0, false);
+    // The limiter needs the neighbours' bins, which each evaluation records: relax until no bin
+    // exceeds its smallest neighbour's by more than 2, then evaluate the first exchanges.
+    for (int sweep = 0; sweep < 2 * Timeline::max_depth; ++sweep) {
+      for (std::size_t i = 0; i < p_.n; ++i) {
+        p_.ti_begin[i] = -(std::int64_t{1} << p_.bin[i]);
+        p_.ti_end[i] = 0;
+        p_.min_ngb_bin[i] = Timeline::max_depth;
+      }
+      run_graph(0, nullptr);
+      bool changed = false;
+      for (std::size_t i = 0; i < p_.n; ++i)
+        if (!global_step_ && p_.bin[i] > p_.min_ngb_bin[i] + 2) {
+          p_.bin[i] = p_.min_ngb_bin[i] + 2;
+          changed = true;
+        }
+      if (!changed) break;
+    }
+    for (std::size_t i = 0; i < p_.n; ++i) {
+      p_.ti_begin[i] = 0;
+      p_.ti_end[i] = std::int64_t{1} << p_.bin[i];
+    }
+    initial_ = false;
     initialised_ = true;
   }
 
@@ -68,27 +103,49 @@ class Engine final : public Simulation {
     if (!initialised_) initialise();
     if (timeline_.finished() || (max_steps_ > 0 && steps_ >= max_steps_)) return false;
     const auto t0 = clock::now();
-    double dt_want = std::clamp(dt_next_, 0.0, dt_max_);
-    const int b = timeline_.bin_for(dt_want);
-    const double dt = timeline_.dt_of_bin(b);
+    const std::int64_t ti_old = timeline_.tick();
+    std::int64_t ti_now = Timeline::ticks_per_segment;
+    for (std::size_t i = 0; i < p_.n; ++i) ti_now = std::min(ti_now, p_.ti_end[i]);
+    const double dt = static_cast<double>(ti_now - ti_old) * timeline_.tick_size();
     if (dt < dt_min_)
       throw std::runtime_error("time step " + std::to_string(dt) + " fell below TimeIntegration.dt_min=" +
                                std::to_string(dt_min_) + " at t=" + std::to_string(timeline_.time()));
-    std::fill(p_.bin.begin(), p_.bin.end(), b);
-    maybe_rebuild(dt);
+    long active = 0;
+    std::vector<long> per_bin(Timeline::max_depth + 1, 0);
+    for (std::size_t i = 0; i < p_.n; ++i) {
+      const bool a = p_.ti_end[i] == ti_now;
+      p_.flags[i] = static_cast<std::uint8_t>((p_.flags[i] & ~4u) | (a ? 4u : 0u));
+      if (a) {
+        ++active;
+        ++per_bin[p_.bin[i]];
+      }
+    }
+    maybe_rebuild(ti_old, dt);
+    std::unique_ptr<tasks::TaskGraph> partial;
+    if (active < static_cast<long>(p_.n)) {
+      std::vector<char> cell_active(cells_.n_top, 0);
+      for (int c = 0; c < cells_.n_top; ++c) {
+        const Cell& C = cells_.cells[c];
+        for (int i = C.first; i < C.first + C.count && !cell_active[c]; ++i) cell_active[c] = p_.active(i);
+      }
+      partial = std::make_unique<tasks::TaskGraph>(cells_, S::extra_passes(cfg_), cell_active);
+    }
     const bool record = std::find(dump_steps_.begin(), dump_steps_.end(), steps_ + 1) != dump_steps_.end();
-    run_graph(dt, record);
-    const bool output_time = timeline_.advance(b);
+    tasks::TaskGraph* graph = partial ? partial.get() : graph_.get();
+    run_graph(ti_now, graph, record);
+    const bool output_time = timeline_.advance_to(ti_now);
+    assign_bins(ti_now, output_time);
     ++steps_;
-    updates_ += static_cast<long>(p_.n);
+    updates_ += active;
     dt_last_ = dt;
     const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
     if (out_) {
-      out_->step_row(steps_, timeline_.time(), dt, b, static_cast<long>(p_.n), totals(), ms);
-      if (record) out_->task_dump(steps_, graph_->tasks(), graph_->edges(), records_);
+      out_->step_row(steps_, timeline_.time(), dt, per_bin, active, totals(), ms);
+      if (record) out_->task_dump(steps_, graph->tasks(), graph->edges(), records_);
       if (output_time && (!timeline_.finished() || prm_.get_bool("Snapshots.write_final")))
         out_->snapshot(*this, timeline_.time());
     }
+    last_graph_ = std::move(partial);
     return !(timeline_.finished() || (max_steps_ > 0 && steps_ >= max_steps_));
   }
 
@@ -112,12 +169,19 @@ class Engine final : public Simulation {
     Totals t;
     const int nc = p_.n_cons;
     double divsum = 0;
+    double e_all = 0;
     for (std::size_t i = 0; i < p_.n; ++i) {
       const double* c = &p_.cons[i * nc];
-      t.mass += c[C_MASS];
+      // What is conserved includes the exchanges banked by inactive particles and the half
+      // kicks not yet applied.
+      const double* pend = &p_.pending[i * nc];
+      const double half = (p_.flags[i] & 8) ? 0.5 : 0.0;
+      const double* du = &p_.dcons[i * nc];
+      t.mass += c[C_MASS] + pend[C_MASS] + half * du[C_MASS];
+      e_all += c[C_ENERGY] + pend[C_ENERGY] + half * du[C_ENERGY];
       double p2 = 0;
       for (int d = 0; d < 3; ++d) {
-        t.momentum[d] += c[C_MOMX + d];
+        t.momentum[d] += c[C_MOMX + d] + pend[C_MOMX + d] + half * du[C_MOMX + d];
         p2 += c[C_MOMX + d] * c[C_MOMX + d];
       }
       const double ek = 0.5 * p2 / c[C_MASS];
@@ -130,8 +194,8 @@ class Engine final : public Simulation {
       }
       t.e_kin += ek;
       t.e_mag += em;
-      t.e_therm += c[C_ENERGY] - ek - em;
     }
+    t.e_therm = e_all - t.e_kin - t.e_mag;
     if (p_.n) t.divb_mean = divsum / static_cast<double>(p_.n);
     return t;
   }
@@ -149,6 +213,8 @@ class Engine final : public Simulation {
     else return 0;
   }
   long riemann_retries() const override { return retries_.load(); }
+  int max_bin_gap() const override { return bin_gap_; }
+  long woken() const override { return woken_; }
   std::vector<io::Dataset> export_datasets() const override {
     const std::size_t n = p_.n;
     const int nc = p_.n_cons;
@@ -192,8 +258,12 @@ class Engine final : public Simulation {
     return out;
   }
   const std::vector<tasks::TaskRecord>& task_records() const override { return records_; }
-  const std::vector<tasks::Task>& graph_tasks() const override { return graph_->tasks(); }
-  const std::vector<std::pair<int, int>>& graph_edges() const override { return graph_->edges(); }
+  const std::vector<tasks::Task>& graph_tasks() const override {
+    return last_graph_ ? last_graph_->tasks() : graph_->tasks();
+  }
+  const std::vector<std::pair<int, int>>& graph_edges() const override {
+    return last_graph_ ? last_graph_->edges() : graph_->edges();
+  }
 
  private:
   using clock = std::chrono::steady_clock;
@@ -238,8 +308,10 @@ class Engine final : public Simulation {
   }
 
   void rebuild() {
-    // Positions may have left the box since the last rebuild; wrap them now, when the cells
-    // that relied on the unwrapped values are rebuilt.
+    // Bring every particle to the current time, then wrap positions that left the box: the
+    // cells that relied on the unwrapped values are rebuilt now.
+    const std::int64_t now = timeline_.tick();
+    for (std::size_t i = 0; i < p_.n; ++i) drift_particle(i, now, timeline_.tick_size());
     for (int d = 0; d < Dim; ++d)
       for (std::size_t i = 0; i < p_.n; ++i) {
         double& x = p_.x[d][i];
@@ -254,58 +326,143 @@ class Engine final : public Simulation {
   }
 
   // Neighbours within max(h_i, h_j) must sit in adjacent top cells for the whole step.
-  void maybe_rebuild(double dt) {
+  void maybe_rebuild(std::int64_t, double dt) {
     double vmax = 0;
     const int nc = p_.n_cons;
     for (std::size_t i = 0; i < p_.n; ++i) {
       const double* c = &p_.cons[i * nc];
-      const double* dc = &p_.dcons[i * nc];
-      const double m = c[C_MASS] + 0.5 * dt * dc[C_MASS];
       double v2 = 0;
       for (int d = 0; d < Dim; ++d) {
-        const double v = (c[C_MOMX + d] + 0.5 * dt * dc[C_MOMX + d]) / m;
+        const double v = (std::fabs(c[C_MOMX + d]) + std::fabs(p_.dcons[i * nc + C_MOMX + d])) / c[C_MASS];
         v2 += v * v;
       }
       vmax = std::max(vmax, v2);
     }
     const double step_drift = std::sqrt(vmax) * dt;
-    double wmin = 1e300;
-    for (int d = 0; d < Dim; ++d) wmin = std::min(wmin, cells_.width[d]);
-    const double hcap = wmin - 2.0 * (drift_since_rebuild_ + step_drift);
-    if (hcap < 1.1 * max_h() || h_capped_.load()) {
+    auto min_width = [&]() {
+      double w = 1e300;
+      for (int d = 0; d < Dim; ++d) w = std::min(w, cells_.width[d]);
+      return w;
+    };
+    if (min_width() - 2.0 * (drift_since_rebuild_ + step_drift) < 1.1 * max_h() || h_capped_.load()) {
       h_capped_ = false;
       rebuild();
-      for (int d = 0; d < Dim; ++d) wmin = std::min(wmin, cells_.width[d]);
-      wmin = 1e300;
-      for (int d = 0; d < Dim; ++d) wmin = std::min(wmin, cells_.width[d]);
     }
     drift_since_rebuild_ += step_drift;
-    hcap_ = wmin - 2.0 * drift_since_rebuild_;
+    hcap_ = min_width() - 2.0 * drift_since_rebuild_;
     if (hcap_ < max_h())
       throw std::runtime_error("smoothing lengths outgrew the box: h=" + std::to_string(max_h()) +
-                               " needs cells wider than " + std::to_string(wmin));
+                               " needs cells wider than " + std::to_string(min_width()));
   }
 
-  void run_graph(double dt, bool record) {
+  void run_graph(std::int64_t ti_now, tasks::TaskGraph* graph, bool record = false) {
+    if (!graph) graph = graph_.get();
     if (hcap_ <= 0) {
-      double wmin = 1e300;
-      for (int d = 0; d < Dim; ++d) wmin = std::min(wmin, cells_.width[d]);
-      hcap_ = wmin;
+      hcap_ = 1e300;
+      for (int d = 0; d < Dim; ++d) hcap_ = std::min(hcap_, cells_.width[d]);
     }
-    Passes<Dim, S> P{p_, cells_, K_, cfg_, 0.5 * dt, hcap_, &h_capped_, &retries_};
-    dt_cell_.assign(cells_.n_top, 1e300);
+    Passes<Dim, S> P{p_, cells_, K_, cfg_, 0.0, hcap_, &h_capped_, &retries_, ti_now, timeline_.tick_size()};
     records_.clear();
-    const std::function<void(const tasks::Task&)> body = [&](const tasks::Task& t) { execute(P, t, dt); };
-    graph_->run(body, serial_, record, &records_);
-    dt_next_ = *std::min_element(dt_cell_.begin(), dt_cell_.end());
+    const std::function<void(const tasks::Task&)> body = [&](const tasks::Task& t) { execute(P, t); };
+    graph->run(body, serial_, record, &records_);
   }
 
-  void execute(Passes<Dim, S>& P, const tasks::Task& t, double dt) {
+  // New bins for the particles whose step just ended (CFL, at most 2 above any neighbour, on
+  // a multiple of the bin), and the wake-up of inactive neighbours of much faster particles
+  // (Saitoh & Makino 2009).
+  void assign_bins(std::int64_t ti_now, bool segment_end) {
+    const std::int64_t start = segment_end ? 0 : ti_now;
+    bin_gap_ = 0;  // largest bin difference across a face evaluated this step (the limiter's)
+    for (std::size_t i = 0; i < p_.n; ++i)
+      if (p_.min_ngb_bin[i] < Timeline::max_depth) bin_gap_ = std::max(bin_gap_, p_.bin[i] - p_.min_ngb_bin[i]);
+    int bmin = Timeline::max_depth;
+    for (std::size_t i = 0; i < p_.n; ++i) {
+      if (!p_.active(i)) continue;
+      int b = timeline_.bin_for(dt_want_[i], start);
+      if (!global_step_ && !initial_) b = std::min(b, p_.min_ngb_bin[i] + 2);
+      p_.bin[i] = std::max(b, 0);
+      bmin = std::min(bmin, p_.bin[i]);
+    }
+    for (std::size_t i = 0; i < p_.n; ++i) {
+      if (global_step_) p_.bin[i] = bmin;
+      if (p_.active(i)) {
+        p_.ti_begin[i] = start;
+        p_.ti_end[i] = start + (std::int64_t{1} << p_.bin[i]);
+        if (segment_end) p_.ti_drift[i] = 0;
+      } else if (segment_end) {
+        throw std::logic_error("a particle was not synchronised at an output time");
+      } else if (!global_step_) {
+        const double L = std::pow(p_.volume[i], 1.0 / Dim);
+        const int b_signal = p_.vsig[i] > 0 ? timeline_.bin_for(2.0 * cfg_.cfl * L / p_.vsig[i], 0) : p_.bin[i];
+        const int b = std::max(std::min(p_.min_ngb_bin[i] + 2, b_signal), 0);
+        if (b >= p_.bin[i]) {
+          p_.min_ngb_bin[i] = Timeline::max_depth;
+          continue;
+        }
+        const std::int64_t len = std::int64_t{1} << b;
+        const std::int64_t end = (ti_now / len + 1) * len;
+        if (end < p_.ti_end[i]) {
+          p_.ti_end[i] = end;
+          p_.bin[i] = b;
+          ++woken_;
+        }
+      }
+      p_.min_ngb_bin[i] = Timeline::max_depth;
+    }
+  }
+
+  // Apply a pending first half kick, then move the particle (and its potentials) to tick `to`.
+  void drift_particle(std::size_t i, std::int64_t to, double tick) {
+    const int nc = p_.n_cons;
+    double* u = &p_.cons[i * nc];
+    if (p_.flags[i] & 8) {
+      const double* du = &p_.dcons[i * nc];
+      for (int k = 0; k < nc; ++k) u[k] += 0.5 * du[k];
+      p_.flags[i] &= static_cast<std::uint8_t>(~8u);
+    }
+    for (int d = 0; d < 3; ++d) p_.v[d][i] = u[C_MOMX + d] / u[C_MASS];
+    const double dt = static_cast<double>(to - p_.ti_drift[i]) * tick;
+    if (dt != 0) {
+      for (int d = 0; d < Dim; ++d) p_.x[d][i] += dt * p_.v[d][i];
+      if constexpr (S::has_B) S::template drift<Dim>(p_, cfg_, i, dt);
+    }
+    p_.ti_drift[i] = to;
+  }
+
+  // The state at tick ti extrapolated from the last kick with the last evaluation's rate, plus
+  // what neighbours have exchanged since (Eq. 26's predicted state).
+  void predicted(std::size_t i, std::int64_t ti, double tick, double* up) const {
+    const int nc = p_.n_cons;
+    const double* u = &p_.cons[i * nc];
+    const double* du = &p_.dcons[i * nc];
+    const double* pend = &p_.pending[i * nc];
+    const double w = p_.dt_eval[i] > 0
+                         ? (static_cast<double>(ti - p_.ti_begin[i]) * tick - 0.5 * p_.dt_eval[i]) / p_.dt_eval[i]
+                         : 0.0;
+    for (int k = 0; k < nc; ++k) up[k] = u[k] + w * du[k] + pend[k];
+  }
+
+  void set_primitives(std::size_t i, const double* up, double V) {
+    double* w = &p_.prim[i * p_.n_prim];
+    const double m = up[C_MASS];
+    w[W_RHO] = m / V;
+    double v2 = 0;
+    for (int d = 0; d < 3; ++d) {
+      w[W_VX + d] = up[C_MOMX + d] / m;
+      v2 += w[W_VX + d] * w[W_VX + d];
+    }
+    double emag = 0;
+    if constexpr (S::has_B) emag = S::template predict_field<Dim>(p_, cfg_, i, up, V, w);
+    const double eint = std::max((up[C_ENERGY] - 0.5 * m * v2 - emag) / m, cfg_.u_floor);
+    w[W_P] = (cfg_.gamma - 1.0) * w[W_RHO] * eint;
+  }
+
+  void execute(Passes<Dim, S>& P, const tasks::Task& t) {
     using tasks::TaskType;
     static constexpr std::array<double, 3> zero{0, 0, 0};
     const auto pair_of = [&](const tasks::Task& tk) -> const CellPair& { return cells_.pairs[tk.pair]; };
     switch (t.type) {
-      case TaskType::drift: drift(t.ci, dt); break;
+      case TaskType::drift: drift(P, t.ci); break;
       case TaskType::density_self:
         walk_self<Dim>(cells_, t.ci, 1.0, [&](int a) { P.density_leaf_self(a); },
                        [&](int a, int b) { P.density_leaf_pair(a, b, zero); });
@@ -347,64 +504,47 @@ class Engine final : public Simulation {
         break;
       }
       case TaskType::end_flux:
-        if constexpr (S::has_B) P.for_particles(t.ci, [&](int i) { S::template end_flux<Dim>(p_, cfg_, i); });
+        if constexpr (S::has_B) P.for_particles(t.ci, [&](int i) { S::template end_flux<Dim>(p_, cfg_, i, P.dt_own(i)); });
         break;
-      case TaskType::kick: kick(t.ci, dt); break;
-      case TaskType::timestep: timestep(t.ci); break;
+      case TaskType::kick: kick(P, t.ci); break;
+      case TaskType::timestep: timestep(P, t.ci); break;
       case TaskType::count: break;
     }
   }
 
-  // First half kick, drift, and the reset of the density sums (KDK, Eq. 23-24).
-  void drift(int c, double dt) {
+  // Pending first half kicks, the drift to now (KDK, Eq. 23-24), the reset of the density sums of
+  // the active particles and the predicted state of the inactive ones that neighbours will see.
+  void drift(Passes<Dim, S>& P, int c) {
     const Cell& C = cells_.cells[c];
-    const int nc = p_.n_cons;
+    double up[N_CONS_MAX];
     for (int i = C.first; i < C.first + C.count; ++i) {
-      double* u = &p_.cons[i * nc];
-      const double* du = &p_.dcons[i * nc];
-      for (int k = 0; k < nc; ++k) u[k] += 0.5 * dt * du[k];
-      for (int d = 0; d < 3; ++d) p_.v[d][i] = u[C_MOMX + d] / u[C_MASS];
-      for (int d = 0; d < Dim; ++d) p_.x[d][i] += dt * p_.v[d][i];
-      if constexpr (S::has_B) S::template drift<Dim>(p_, cfg_, i, dt);
-      p_.omega[i] = 0;
-      p_.domega_dh[i] = 0;
+      drift_particle(i, P.ti_now, P.tick);
+      if (p_.active(i)) {
+        p_.omega[i] = 0;
+        p_.domega_dh[i] = 0;
+      } else {
+        predicted(i, P.ti_now, P.tick, up);
+        set_primitives(i, up, p_.volume[i]);
+      }
     }
     refresh_cell_bounds(cells_, c, p_, Dim);
   }
 
   // Finish h and the volumes, build the predicted primitives of Eq. 26 and reset the gradient sums.
   void ghost(Passes<Dim, S>& P, int c) {
-    const Cell& C = cells_.cells[c];
-    const int nc = p_.n_cons, np = p_.n_prim, ng = p_.n_grad;
-    const double gamma = cfg_.gamma;
-    for (int i = C.first; i < C.first + C.count; ++i) {
+    const int ng = p_.n_grad;
+    double up[N_CONS_MAX];
+    P.for_particles(c, [&](int i) {
       P.converge_h(i);
       const double V = 1.0 / p_.omega[i];
       p_.volume[i] = V;
-      const double* u = &p_.cons[i * nc];
-      const double* du = &p_.dcons[i * nc];
-      double up[N_CONS_MAX];
-      for (int k = 0; k < nc; ++k) up[k] = u[k] + P.pred_dt * du[k];
-      double* w = &p_.prim[i * np];
-      const double m = up[C_MASS];
-      w[W_RHO] = m / V;
-      double v2 = 0;
-      for (int d = 0; d < 3; ++d) {
-        w[W_VX + d] = up[C_MOMX + d] / m;
-        v2 += w[W_VX + d] * w[W_VX + d];
-      }
-      double emag = 0;
-      if constexpr (S::has_B) emag = S::template predict_field<Dim>(p_, cfg_, i, up, V, w);
-      double eint = (up[C_ENERGY] - 0.5 * m * v2 - emag) / m;
-      eint = std::max(eint, cfg_.u_floor);
-      w[W_P] = (gamma - 1.0) * w[W_RHO] * eint;
+      predicted(i, P.ti_now, P.tick, up);
+      set_primitives(i, up, V);
       std::fill(&p_.T[i * 9], &p_.T[i * 9] + 9, 0.0);
       std::fill(&p_.grad[i * ng * 3], &p_.grad[i * ng * 3] + ng * 3, 0.0);
       p_.rmax[i] = 0;
-    }
-    // Extrema start at the particle's own value (needs its primitives, so a second loop).
-    for (int i = C.first; i < C.first + C.count; ++i)
       for (int f = 0; f < ng; ++f) p_.gmin[i * ng + f] = p_.gmax[i * ng + f] = P.gval(i, f);
+    });
     refresh_cell_hmax(c);
   }
 
@@ -426,43 +566,45 @@ class Engine final : public Simulation {
   }
 
   void gradient_ghost(Passes<Dim, S>& P, int c) {
-    const Cell& C = cells_.cells[c];
     const int nc = p_.n_cons;
-    for (int i = C.first; i < C.first + C.count; ++i) {
+    P.for_particles(c, [&](int i) {
       P.finish_gradients(i);
       if constexpr (S::has_B) S::template gradient_ghost<Dim>(p_, cfg_, i);
       std::fill(&p_.dcons[i * nc], &p_.dcons[i * nc] + nc, 0.0);
       p_.vsig[i] = 0;
       p_.divB[i] = 0;
       for (int d = 0; d < 3; ++d) p_.gradpsi[i * 3 + d] = 0;
-    }
+      p_.min_ngb_bin[i] = Timeline::max_depth;
+    });
   }
 
-  void kick(int c, double dt) {
-    const Cell& C = cells_.cells[c];
+  // Second half kick with this evaluation's exchanges plus everything banked while inactive;
+  // the first half kick of the next step waits for the next drift.
+  void kick(Passes<Dim, S>& P, int c) {
     const int nc = p_.n_cons;
-    for (int i = C.first; i < C.first + C.count; ++i) {
+    P.for_particles(c, [&](int i) {
       double* u = &p_.cons[i * nc];
       const double* du = &p_.dcons[i * nc];
-      for (int k = 0; k < nc; ++k) u[k] += 0.5 * dt * du[k];
+      double* pend = &p_.pending[i * nc];
+      if (!initial_)
+        for (int k = 0; k < nc; ++k) u[k] += 0.5 * du[k] + pend[k];
+      std::fill(pend, pend + nc, 0.0);
       if (!(u[C_MASS] > 0))
         throw std::runtime_error("particle " + std::to_string(p_.id[i]) + " lost all its mass (MFV)");
       for (int d = 0; d < 3; ++d) p_.v[d][i] = u[C_MOMX + d] / u[C_MASS];
-    }
+      p_.flags[i] |= 8;
+      p_.dt_eval[i] = P.dt_own(i);
+    });
   }
 
   // CFL from the pairwise signal speed (Hopkins 2015, Eq. 31), on the particle's own size.
-  void timestep(int c) {
-    const Cell& C = cells_.cells[c];
-    double dtmin = 1e300;
-    for (int i = C.first; i < C.first + C.count; ++i) {
+  void timestep(Passes<Dim, S>& P, int c) {
+    P.for_particles(c, [&](int i) {
       const double vs = p_.vsig[i];
       if constexpr (S::has_B) p_.ch[i] = cfg_.ch_factor * vs;  // Sec. 3.1: c_h,i = v_sig,i^max / 2
-      if (!(vs > 0)) continue;
       const double L = std::pow(p_.volume[i], 1.0 / Dim);
-      dtmin = std::min(dtmin, 2.0 * cfg_.cfl * L / vs);
-    }
-    dt_cell_[c] = dtmin;
+      dt_want_[i] = vs > 0 ? std::min(2.0 * cfg_.cfl * L / vs, dt_max_) : dt_max_;
+    });
   }
 
   const config::Params& prm_;
@@ -476,7 +618,11 @@ class Engine final : public Simulation {
   std::unique_ptr<tasks::TaskGraph> graph_;
   std::unique_ptr<tbb::global_control> control_;
   std::unique_ptr<io::RunOutput> out_;
-  std::vector<double> dt_cell_;
+  std::vector<double> dt_want_;
+  std::unique_ptr<tasks::TaskGraph> last_graph_;
+  bool global_step_ = true;
+  long woken_ = 0;
+  int bin_gap_ = 0;
   std::vector<tasks::TaskRecord> records_;
   std::vector<long> dump_steps_;
   std::atomic<bool> h_capped_{false};
@@ -484,7 +630,8 @@ class Engine final : public Simulation {
   bool serial_ = false, initialised_ = false;
   int split_size_ = 32, task_size_ = 256;
   long max_steps_ = 0, steps_ = 0, updates_ = 0, rebuilds_ = 0;
-  double dt_min_ = 0, dt_max_ = 1e30, dt_next_ = 0, dt_last_ = 0, hcap_ = 0, drift_since_rebuild_ = 0;
+  double dt_min_ = 0, dt_max_ = 1e30, dt_last_ = 0, hcap_ = 0, drift_since_rebuild_ = 0;
+  bool initial_ = false;
   clock::time_point wall_start_ = clock::now();
 };
 

@@ -47,6 +47,8 @@ class Simulation {
   virtual double wall_seconds() const = 0;
   virtual long riemann_fallbacks() const = 0;  // HLLD -> HLL events
   virtual long riemann_retries() const = 0;    // first-order retries
+  virtual int max_bin_gap() const = 0;         // largest neighbour bin difference in the last step
+  virtual long woken() const = 0;              // particles woken early by the limiter so far
   // The /PartType0 datasets of a snapshot of the current state.
   virtual std::vector<io::Dataset> export_datasets() const = 0;
   // Every executed task of the last step run with recording on, and the graph behind them.

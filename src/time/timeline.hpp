@@ -1,7 +1,7 @@
 #pragma once
 // The integer timeline of SWIFT (Schaller et al. 2016) and GIZMO: time between two output times
-// is cut into 2^max_depth ticks; a particle in time bin b takes steps of 2^b ticks, and may only
-// change bin where its current step ends, so every output time is hit exactly.
+// is cut into 2^max_depth ticks; a particle in time bin b takes steps of 2^b ticks that start
+// on multiples of 2^b, so every output time (a segment end) is hit exactly by every particle.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -23,27 +23,31 @@ class Timeline {
   }
 
   bool finished() const { return segment_ >= ends_.size(); }
+  std::int64_t tick() const { return tick_; }
   double time() const {
     if (finished()) return ends_.back();
     return segment_begin() + static_cast<double>(tick_) * tick_size();
   }
-  double tick_size() const { return (ends_[segment_] - segment_begin()) / static_cast<double>(ticks_per_segment); }
+  double tick_size() const {
+    const std::size_t s = std::min(segment_, ends_.size() - 1);
+    return (ends_[s] - (s == 0 ? t_begin_ : ends_[s - 1])) / static_cast<double>(ticks_per_segment);
+  }
 
-  // The largest bin whose step fits dt_wanted and starts at the current tick.
-  int bin_for(double dt_wanted) const {
+  // The largest bin whose step fits dt_wanted and starts at tick `at`.
+  int bin_for(double dt_wanted, std::int64_t at) const {
     int b = 0;
     if (dt_wanted > 0) {
       const double ratio = dt_wanted / tick_size();
       b = ratio >= 1 ? std::min(max_depth, static_cast<int>(std::floor(std::log2(ratio)))) : 0;
     }
-    while (b > 0 && (tick_ % (std::int64_t{1} << b)) != 0) --b;
+    while (b > 0 && (at % (std::int64_t{1} << b)) != 0) --b;
     return b;
   }
-  double dt_of_bin(int b) const { return static_cast<double>(std::int64_t{1} << b) * tick_size(); }
 
-  // Advance by one step of bin b; returns true when an output time (segment end) is reached.
-  bool advance(int b) {
-    tick_ += std::int64_t{1} << b;
+  // Move to tick ti of the current segment; true when that ends the segment (an output time),
+  // after which ticks count from 0 in the next segment.
+  bool advance_to(std::int64_t ti) {
+    tick_ = ti;
     if (tick_ >= ticks_per_segment) {
       tick_ = 0;
       ++segment_;
@@ -51,7 +55,6 @@ class Timeline {
     }
     return false;
   }
-  double segment_end_time() const { return ends_[std::min(segment_, ends_.size() - 1)]; }
 
  private:
   double segment_begin() const { return segment_ == 0 ? t_begin_ : ends_[segment_ - 1]; }

@@ -57,14 +57,15 @@ struct CG : Direct {
     }
     double* ai = &p.aux[i * p.n_aux];
     double* aj = &p.aux[j * p.n_aux];
-    ai[AUX_D] += flux;
-    aj[AUX_D] -= flux;
+    const bool act_i = p.active(i), act_j = p.active(j);
+    if (act_i) ai[AUX_D] += flux;
+    if (act_j) aj[AUX_D] -= flux;
     // d(flux)/d(grad_b B_a) = A_a s_b / 2 with s = dx/2 from i and -dx/2 from j: the same M.
     for (int a = 0; a < Dim; ++a)
       for (int b = 0; b < Dim; ++b) {
         const double m = A[a] * 0.5 * dx[b];
-        ai[AUX_M + 3 * a + b] += m;
-        aj[AUX_M + 3 * a + b] += m;
+        if (act_i) ai[AUX_M + 3 * a + b] += m;
+        if (act_j) aj[AUX_M + 3 * a + b] += m;
       }
   }
 

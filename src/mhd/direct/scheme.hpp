@@ -74,21 +74,24 @@ struct FieldFaces {
   // Eq. 14: (V div B)* and (V grad psi)*, outward from each particle.
   template <int Dim, class Face>
   static void face_sources(Particles& p, int i, int j, const double* A, double amag, const Face& f) {
-    p.divB[i] += f.Bn * amag;
-    p.divB[j] -= f.Bn * amag;
-    for (int d = 0; d < Dim; ++d) {
-      p.gradpsi[i * 3 + d] += f.psi * A[d];
-      p.gradpsi[j * 3 + d] -= f.psi * A[d];
+    if (p.active(i)) {
+      p.divB[i] += f.Bn * amag;
+      for (int d = 0; d < Dim; ++d) p.gradpsi[i * 3 + d] += f.psi * A[d];
+    }
+    if (p.active(j)) {
+      p.divB[j] -= f.Bn * amag;
+      for (int d = 0; d < Dim; ++d) p.gradpsi[j * 3 + d] -= f.psi * A[d];
     }
   }
 
   // Powell and Dedner source terms of Eq. 14, applied once the face sums are complete.
+  // The sources are rates; dt is the particle's completed step, like the face exchanges.
   template <int Dim>
-  static void end_flux(Particles& p, const PhysicsConfig& cfg, int i) {
+  static void end_flux(Particles& p, const PhysicsConfig& cfg, int i, double dt) {
     const double* q = &p.prim[i * p.n_prim];
     double* du = &p.dcons[i * p.n_cons];
-    const double D = p.divB[i];
-    const double* G = &p.gradpsi[i * 3];
+    const double D = p.divB[i] * dt;
+    const double G[3] = {p.gradpsi[i * 3] * dt, p.gradpsi[i * 3 + 1] * dt, p.gradpsi[i * 3 + 2] * dt};
     const double* B = &q[W_BX];
     const double* v = &q[W_VX];
     if (cfg.powell) {
@@ -108,7 +111,7 @@ struct FieldFaces {
         const double V = p.volume[i];
         const double L = effective_size<Dim>(V);
         const double tau = L / (cfg.cr * ch);
-        damp = p.cons[i * p.n_cons + C_MPSI] / tau;
+        damp = p.cons[i * p.n_cons + C_MPSI] / tau * dt;
       }
       du[C_MPSI] -= D * q[W_RHO] * ch * ch + damp;
     }

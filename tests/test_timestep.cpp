@@ -1,0 +1,108 @@
+// Hierarchical individual time steps: conservation with mixed bins and the
+// Sedov-Taylor blast against its similarity solution in both stepping modes.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <set>
+
+#include "harness.hpp"
+#include "time/simulation.hpp"
+
+using namespace vpmhd;
+
+namespace {
+
+std::unique_ptr<Simulation> ts_sim(const std::string& scene, std::vector<std::string> sets) {
+  sets.push_back("Statistics.progress=false");
+  RunOptions o;
+  o.quiet = true;
+  o.write_output = false;
+  static std::vector<config::Params> keep;  // a Simulation refers to its parameters
+  keep.push_back(test::scene_params(scene, sets));
+  return make_simulation(keep.back(), o);
+}
+
+const io::Dataset& field(const std::vector<io::Dataset>& ds, const std::string& name) {
+  for (const auto& d : ds)
+    if (d.name == name) return d;
+  FAIL("no dataset " << name);
+  return ds.front();
+}
+
+// Radius of the peak of the annulus-averaged density (200 bins to r = 0.5), refined by a
+// parabola through the peak bin and its neighbours.
+double shock_radius(const Simulation& sim) {
+  const auto ds = sim.export_datasets();
+  const auto& X = field(ds, "Coordinates");
+  const auto& R = field(ds, "Density");
+  const int nb = 200;
+  std::vector<double> s(nb, 0.0), c(nb, 0.0);
+  for (std::size_t i = 0; i < X.rows; ++i) {
+    const double r = std::hypot(X.f[3 * i] - 0.5, X.f[3 * i + 1] - 0.5);
+    const int k = static_cast<int>(r / 0.5 * nb);
+    if (k < nb) { s[k] += R.f[i]; c[k] += 1; }
+  }
+  int best = 1;
+  for (int k = 1; k < nb - 1; ++k)
+    if (c[k] > 0 && s[k] / c[k] > s[best] / std::max(c[best], 1.0)) best = k;
+  const double y0 = s[best - 1] / std::max(c[best - 1], 1.0), y1 = s[best] / c[best], y2 = s[best + 1] / std::max(c[best + 1], 1.0);
+  const double den = y0 - 2 * y1 + y2;
+  const double off = den != 0 ? std::clamp(0.5 * (y0 - y2) / den, -0.5, 0.5) : 0.0;
+  return (best + 0.5 + off) * 0.5 / nb;
+}
+
+}  // namespace
+
+TEST_CASE("mixed time bins conserve mass momentum and energy to round-off", "[regression][timestep]") {
+  struct Case {
+    const char* scene;
+    const char* hydro;
+    const char* mhd;
+  };
+  for (const Case& k : {Case{"sedov_2d", "mfm", "none"}, Case{"sedov_2d", "mfv", "none"},
+                        Case{"sedov_2d", "mfm", "direct"}, Case{"sedov_2d", "mfv", "direct"}}) {
+    // The MHD runs are a magnetised blast; Powell and Dedner are off because their sources are
+    // not conservative by design.
+    auto sim = ts_sim(k.scene, {"Scene.resolution=48", std::string("Hydro.scheme=") + k.hydro,
+                                std::string("MHD.scheme=") + k.mhd, "TimeIntegration.max_steps=100",
+                                "MHD.powell=false", "MHD.dedner=false", "MHD.B0=[0.02, 0.01, 0]"});
+    sim->initialise();
+    const Totals t0 = sim->totals();
+    std::set<int> bins;
+    while (sim->step()) {
+      for (int b : sim->particles().bin) bins.insert(b);
+    }
+    const Totals t1 = sim->totals();
+    double dp = 0, pscale = 0;
+    for (int d = 0; d < 3; ++d) dp = std::max(dp, std::fabs(t1.momentum[d] - t0.momentum[d]));
+    for (std::size_t i = 0; i < sim->particles().n; ++i)
+      pscale += std::fabs(sim->particles().cons[i * sim->particles().n_cons + C_MOMX]);
+    const double dm = std::fabs(t1.mass - t0.mass) / t0.mass, de = std::fabs(t1.e_total() - t0.e_total()) / t0.e_total();
+    INFO(k.scene << " " << k.hydro << " " << k.mhd << ": " << bins.size() << " bins occupied, mass " << dm
+                 << ", momentum " << dp / std::max(pscale, 1e-300) << ", energy " << de);
+    CHECK(sim->steps_done() == 100);
+    CHECK(bins.size() >= 4);
+    // Every exchange is added to one particle and banked by the other: only summation round-off.
+    CHECK(dm < 1e-13);
+    CHECK(dp < 1e-13 * std::max(pscale, 1.0));
+    CHECK(de < 1e-13);
+  }
+}
+
+TEST_CASE("sedov_2d shock radius within 2 percent of Sedov-Taylor in both stepping modes", "[validation][timestep]") {
+  // R = xi0 (E t^2 / rho)^(1/4) with xi0 = 1.15379 for nu = 2, gamma = 5/3 (examples/common/sedov.py,
+  // which reproduces Kamm & Timmes' alpha = 0.5643).
+  const double R_exact = 1.15379 * std::pow(0.1 * 0.1, 0.25);
+  for (const char* global : {"false", "true"}) {
+    auto sim = ts_sim("sedov_2d", {"Scene.resolution=256", std::string("TimeIntegration.global_step=") + global,
+                                   "Snapshots.times=[]"});
+    while (sim->step()) {
+    }
+    const double R = shock_radius(*sim);
+    WARN("sedov_2d 256^2 global_step=" << global << ": R_shock " << R << ", exact " << R_exact << ", error "
+                                       << (R - R_exact) / R_exact << ", updates " << sim->particle_updates()
+                                       << ", wall " << sim->wall_seconds() << " s");
+    CHECK(std::fabs(R - R_exact) / R_exact < 0.02);
+  }
+}
