@@ -1,4 +1,4 @@
-// Hierarchical individual time steps: conservation with mixed bins and the
+// Hierarchical individual time steps: conservation with mixed bins, the limiter, and the
 // Sedov-Taylor blast against its similarity solution in both stepping modes.
 #include <catch2/catch.hpp>
 
@@ -88,6 +88,16 @@ TEST_CASE("mixed time bins conserve mass momentum and energy to round-off", "[re
     CHECK(dp < 1e-13 * std::max(pscale, 1.0));
     CHECK(de < 1e-13);
   }
+}
+
+TEST_CASE("the time-step limiter keeps neighbours within 2 bins on sedov_2d", "[regression][timestep]") {
+  auto sim = ts_sim("sedov_2d", {"Scene.resolution=64"});
+  int worst = 0;
+  while (sim->step()) worst = std::max(worst, sim->max_bin_gap());
+  WARN("sedov_2d 64x64: largest neighbour bin gap at any evaluation " << worst << ", particles woken "
+                                                                       << sim->woken());
+  CHECK(worst <= 2);
+  CHECK(sim->woken() > 0);  // the blast wave does wake particles on its way out
 }
 
 TEST_CASE("sedov_2d shock radius within 2 percent of Sedov-Taylor in both stepping modes", "[validation][timestep]") {

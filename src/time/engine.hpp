@@ -74,23 +74,12 @@ class Engine final : public Simulation {
     initial_ = true;
     run_graph(0, nullptr);
     assign_bins(0, false);
-    // The limiter needs the neighbours' bins, which each evaluation records: relax until no bin
-    // exceeds its smallest neighbour's by more than 2, then evaluate the first exchanges.
-    for (int sweep = 0; sweep < 2 * Timeline::max_depth; ++sweep) {
-      for (std::size_t i = 0; i < p_.n; ++i) {
-        p_.ti_begin[i] = -(std::int64_t{1} << p_.bin[i]);
-        p_.ti_end[i] = 0;
-        p_.min_ngb_bin[i] = Timeline::max_depth;
-      }
-      run_graph(0, nullptr);
-      bool changed = false;
-      for (std::size_t i = 0; i < p_.n; ++i)
-        if (!global_step_ && p_.bin[i] > p_.min_ngb_bin[i] + 2) {
-          p_.bin[i] = p_.min_ngb_bin[i] + 2;
-          changed = true;
-        }
-      if (!changed) break;
+    if (!global_step_) limit_bins(0);
+    for (std::size_t i = 0; i < p_.n; ++i) {
+      p_.ti_begin[i] = -(std::int64_t{1} << p_.bin[i]);
+      p_.ti_end[i] = 0;
     }
+    run_graph(0, nullptr);
     for (std::size_t i = 0; i < p_.n; ++i) {
       p_.ti_begin[i] = 0;
       p_.ti_end[i] = std::int64_t{1} << p_.bin[i];
@@ -383,6 +372,7 @@ class Engine final : public Simulation {
       p_.bin[i] = std::max(b, 0);
       bmin = std::min(bmin, p_.bin[i]);
     }
+    if (!global_step_ && !initial_) limit_bins(ti_now);
     for (std::size_t i = 0; i < p_.n; ++i) {
       if (global_step_) p_.bin[i] = bmin;
       if (p_.active(i)) {
@@ -391,23 +381,75 @@ class Engine final : public Simulation {
         if (segment_end) p_.ti_drift[i] = 0;
       } else if (segment_end) {
         throw std::logic_error("a particle was not synchronised at an output time");
-      } else if (!global_step_) {
-        const double L = std::pow(p_.volume[i], 1.0 / Dim);
-        const int b_signal = p_.vsig[i] > 0 ? timeline_.bin_for(2.0 * cfg_.cfl * L / p_.vsig[i], 0) : p_.bin[i];
-        const int b = std::max(std::min(p_.min_ngb_bin[i] + 2, b_signal), 0);
-        if (b >= p_.bin[i]) {
-          p_.min_ngb_bin[i] = Timeline::max_depth;
-          continue;
-        }
-        const std::int64_t len = std::int64_t{1} << b;
+      }
+      p_.min_ngb_bin[i] = Timeline::max_depth;
+    }
+  }
+
+  // The time-step limiter (Saitoh & Makino 2009; SWIFT's limiter tasks): no particle may sit
+  // more than 2 bins above a neighbour. Sweeps start from the particles whose bins were just
+  // set and spread to the neighbours they lowered: an active neighbour takes the smaller bin,
+  // an inactive one is woken to end its step early. Runs serially between steps and walks only
+  // the cells around the particles that changed.
+  void limit_bins(std::int64_t ti_now) {
+    std::vector<char> src(p_.n, 0), next(p_.n, 0);
+    for (std::size_t i = 0; i < p_.n; ++i) src[i] = p_.active(i);
+    auto lower = [&](int b, int nb) {
+      if (p_.bin[b] <= nb) return false;
+      p_.bin[b] = nb;
+      if (!p_.active(b)) {
+        const std::int64_t len = std::int64_t{1} << nb;
         const std::int64_t end = (ti_now / len + 1) * len;
-        if (end < p_.ti_end[i]) {
-          p_.ti_end[i] = end;
-          p_.bin[i] = b;
+        if (end < p_.ti_end[b]) {
+          p_.ti_end[b] = end;
           ++woken_;
         }
       }
-      p_.min_ngb_bin[i] = Timeline::max_depth;
+      return true;
+    };
+    auto pair_ij = [&](int i, int j, const std::array<double, 3>* sh) {
+      double r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        const double dx = p_.x[d][j] + (sh ? (*sh)[d] : 0.0) - p_.x[d][i];
+        r2 += dx * dx;
+      }
+      // Positions of cells no task touched this step may lag: a 20% wider reach covers them.
+      const double reach = 1.2 * std::max(p_.h[i], p_.h[j]);
+      if (r2 >= reach * reach) return;
+      if (src[i] && lower(j, p_.bin[i] + 2)) next[j] = 1;
+      if (src[j] && lower(i, p_.bin[j] + 2)) next[i] = 1;
+    };
+    auto leaf_pair = [&](int a, int b, const std::array<double, 3>* sh) {
+      const Cell& A = cells_.cells[a];
+      const Cell& B = cells_.cells[b];
+      for (int i = A.first; i < A.first + A.count; ++i)
+        for (int j = B.first; j < B.first + B.count; ++j) pair_ij(i, j, sh);
+    };
+    for (int sweep = 0; sweep < 2 * Timeline::max_depth; ++sweep) {
+      std::vector<char> cell_src(cells_.n_top, 0);
+      bool any = false;
+      for (int c = 0; c < cells_.n_top; ++c) {
+        const Cell& C = cells_.cells[c];
+        for (int i = C.first; i < C.first + C.count && !cell_src[c]; ++i) cell_src[c] = src[i];
+        any = any || cell_src[c];
+      }
+      if (!any) break;
+      std::fill(next.begin(), next.end(), 0);
+      static constexpr std::array<double, 3> zero{0, 0, 0};
+      for (int c = 0; c < cells_.n_top; ++c)
+        if (cell_src[c])
+          walk_self<Dim>(
+              cells_, c, 1.2,
+              [&](int a) {
+                const Cell& A = cells_.cells[a];
+                for (int i = A.first; i < A.first + A.count; ++i)
+                  for (int j = i + 1; j < A.first + A.count; ++j) pair_ij(i, j, nullptr);
+              },
+              [&](int a, int b) { leaf_pair(a, b, &zero); });
+      for (const auto& pr : cells_.pairs)
+        if (cell_src[pr.ci] || cell_src[pr.cj])
+          walk_pair<Dim>(cells_, pr.ci, pr.cj, pr.shift, 1.2, [&](int a, int b) { leaf_pair(a, b, &pr.shift); });
+      src.swap(next);
     }
   }
 
