@@ -1,13 +1,14 @@
 #!/usr/bin/python3
-"""Benchmark: wall time per particle update for each scheme on the same machine, in one run,
-with ratios to pure hydro and to the GIZMO bar (README of the project brief: GIZMO -O3, one core,
-orszag_tang_2d 128^2 to t=0.2: 57.5 s Powell+Dedner, 71.8 s constrained gradients).
+"""Benchmark (not a test): cost per particle update of every scheme on the same machine, in one
+run, with ratios to pure hydro, strong-scaling efficiency, and the GIZMO bar of the project brief
+(GIZMO -O3, one core, orszag_tang_2d 128^2 from t=0 to 0.2: 57.5 s with Powell+Dedner, 71.8 s
+with constrained gradients).
 
-usage: bench.py [--binary build/vpmhd] [--steps 100] [--threads 1,2] [--out bench.json]
+usage: bench.py [--binary build/vpmhd] [--threads 1,2] [--quick] [--out bench.json]
 """
 import argparse, json, os, re, subprocess, sys, tempfile
 
-GIZMO_S = {"direct": 57.5, "cg": 71.8}  # OT 128^2, t=0.2, one core
+GIZMO_S = {"direct": 57.5, "cg": 71.8}
 
 def run(binary, scene, sets, threads):
     with tempfile.TemporaryDirectory() as d:
@@ -17,51 +18,75 @@ def run(binary, scene, sets, threads):
         for s in sets:
             cmd += ["--set", s]
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        rows = [l.split(",") for l in open(os.path.join(d, "statistics.csv")).read().strip().splitlines()[1:]]
         last = open(os.path.join(d, "timesteps.txt")).read().strip().splitlines()[-1]
-        m = re.search(r"(\d+) steps, (\d+) particle updates in ([0-9.e+-]+) s", last)
-        steps, updates, wall = int(m.group(1)), int(m.group(2)), float(m.group(3))
         bpp = int(re.search(r"(\d+) B/particle", last).group(1))
-        return {"steps": steps, "updates": updates, "wall_s": wall, "us_per_update": 1e6 * wall / updates,
-                "bytes_per_particle": bpp}
+        # Step time only: the run's start-up (cells, first two evaluations) is excluded.
+        wall = sum(float(r[14]) for r in rows) / 1e3
+        updates = sum(int(r[3]) for r in rows)
+        return {"steps": len(rows), "updates": updates, "wall_s": wall, "us_per_update": 1e6 * wall / updates,
+                "bytes_per_particle": bpp, "t_end": float(rows[-1][1])}
 
 def main():
     ap = argparse.ArgumentParser()
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument("--binary", default=os.path.join(here, "..", "..", "build", "vpmhd"))
-    ap.add_argument("--steps", type=int, default=100)
     ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--quick", action="store_true", help="fewer steps, no 3D")
     ap.add_argument("--out", default="bench.json")
     a = ap.parse_args()
+    threads = [int(t) for t in a.threads.split(",")]
+    s2, s3 = (5, 2) if a.quick else (10, 4)
+    configs = [("gresho_2d", 128, "none", "mfm", s2)]
+    for scheme in ["none", "direct", "cg", "vp", "ep"]:
+        for hydro in ["mfm", "mfv"]:
+            configs.append(("orszag_tang_2d", 256, scheme, hydro, s2))
+    if not a.quick:
+        for scheme in ["direct", "cg", "vp", "ep"]:
+            configs.append(("orszag_tang_3d", 64, scheme, "mfm", s3))
     rows = []
-    for threads in [int(t) for t in a.threads.split(",")]:
-        for scene, res, scheme, hydro in [("gresho_2d", 128, "none", "mfm"),
-                                          ("orszag_tang_2d", 128, "none", "mfm"),
-                                          ("orszag_tang_2d", 128, "direct", "mfm"),
-                                          ("orszag_tang_2d", 128, "cg", "mfm"),
-                                          ("orszag_tang_2d", 128, "direct", "mfv")]:
+    for scene, res, scheme, hydro, steps in configs:
+        for t in threads:
             r = run(a.binary, scene, [f"Scene.resolution={res}", f"MHD.scheme={scheme}", f"Hydro.scheme={hydro}",
-                                      f"TimeIntegration.max_steps={a.steps}"], threads)
-            r.update(scene=scene, resolution=res, scheme=scheme, hydro=hydro, threads=threads,
-                     per_core_updates_per_s=r["updates"] / r["wall_s"] / threads)
+                                      f"TimeIntegration.max_steps={steps}"], t)
+            r.update(scene=scene, resolution=res, scheme=scheme, hydro=hydro, threads=t,
+                     per_core_updates_per_s=r["updates"] / r["wall_s"] / t)
             rows.append(r)
-            print(f"{scene:15s} {res:4d}^2 {scheme:6s} {hydro} threads={threads}: {r['us_per_update']:.3f} us/update, "
+            print(f"{scene:15s} {res:4d} {scheme:6s} {hydro} threads={t}: {r['us_per_update']:.3f} us/update, "
                   f"{r['per_core_updates_per_s']:.4g} updates/s/core, {r['bytes_per_particle']} B/particle", flush=True)
-    # Ratios within one run on one machine.
-    for threads in sorted({r["threads"] for r in rows}):
-        base = next(r for r in rows if r["threads"] == threads and r["scene"] == "orszag_tang_2d" and r["scheme"] == "none")
+    # The GIZMO comparison: the whole run to t = 0.2 at 128^2 on one core.
+    gizmo = []
+    for scheme in ["direct", "cg", "vp"]:
+        r = run(a.binary, "orszag_tang_2d", ["Scene.resolution=128", f"MHD.scheme={scheme}", "TimeIntegration.time_end=0.2"], 1)
+        r.update(scheme=scheme, gizmo_s=GIZMO_S.get(scheme, GIZMO_S["direct"]))
+        r["ratio_to_gizmo"] = r["wall_s"] / r["gizmo_s"]
+        gizmo.append(r)
+        print(f"orszag_tang_2d 128^2 to t=0.2, {scheme}, 1 thread: {r['wall_s']:.2f} s in {r['steps']} steps "
+              f"({r['us_per_update']:.2f} us/update) vs GIZMO {r['gizmo_s']} s ({GIZMO_S.get(scheme) and scheme or 'direct'}): "
+              f"ratio {r['ratio_to_gizmo']:.2f} (target <= 0.5; <= 3 us/update)", flush=True)
+    print("\nratios within this run:")
+    for t in threads:
+        base = next(r for r in rows if r["threads"] == t and r["scene"] == "orszag_tang_2d" and r["scheme"] == "none"
+                    and r["hydro"] == "mfm")
         for r in rows:
-            if r["threads"] != threads or r["scene"] != "orszag_tang_2d" or r["scheme"] == "none":
+            if r["threads"] == t and r["scene"] == "orszag_tang_2d" and r["scheme"] != "none":
+                r["cost_vs_hydro"] = r["us_per_update"] / base["us_per_update"]
+                print(f"  threads={t} {r['scheme']}-{r['hydro']}: {r['cost_vs_hydro']:.2f}x pure hydro (mfm) per update")
+        direct = {r["hydro"]: r for r in rows if r["threads"] == t and r["scene"] == "orszag_tang_2d" and r["scheme"] == "direct"}
+        for r in rows:
+            if r["threads"] == t and r["scene"] == "orszag_tang_2d" and r["scheme"] in ("vp", "ep"):
+                print(f"  threads={t} {r['scheme']}-{r['hydro']}: {r['us_per_update'] / direct[r['hydro']]['us_per_update']:.2f}x direct")
+    if len(threads) > 1:
+        t1, tn = threads[0], threads[-1]
+        print(f"\nstrong scaling {t1} -> {tn} threads (efficiency = speed-up / {tn // t1}):")
+        for r in rows:
+            if r["threads"] != tn:
                 continue
-            r["cost_vs_hydro"] = r["us_per_update"] / base["us_per_update"]
-            line = f"threads={threads} {r['scheme']}-{r['hydro']}: {r['cost_vs_hydro']:.2f}x pure hydro per update"
-            if r["scheme"] in GIZMO_S and threads == 1:
-                # GIZMO's time per update on OT 128^2 to t=0.2: its wall time over its (same
-                # order) number of updates; our step count to t=0.2 scales the comparison.
-                gizmo_us = 13.5 if r["scheme"] == "direct" else 15.0
-                r["vs_gizmo_us_per_update"] = r["us_per_update"] / gizmo_us
-                line += f"; {r['us_per_update']:.2f} us/update vs GIZMO ~{gizmo_us} us (ratio {r['vs_gizmo_us_per_update']:.2f}, target <= 0.5 and <= 3 us)"
-            print(line)
-    json.dump(rows, open(a.out, "w"), indent=1)
+            r1 = next(q for q in rows if q["threads"] == t1 and q["scene"] == r["scene"] and q["scheme"] == r["scheme"]
+                      and q["hydro"] == r["hydro"])
+            r["efficiency"] = (r1["wall_s"] / r["wall_s"]) / (tn / t1)
+            print(f"  {r['scene']} {r['scheme']}-{r['hydro']}: {r['efficiency']:.2f}")
+    json.dump({"rows": rows, "gizmo": gizmo}, open(a.out, "w"), indent=1)
     print("wrote", a.out)
 
 if __name__ == "__main__":

@@ -9,7 +9,8 @@ namespace vpmhd {
 
 // Conserved variables carried per particle. Magnetic entries are present only when an MHD
 // scheme is active (n_cons() tells how many are in use), so a hydro run pays nothing for them.
-enum Cons : int { C_MASS = 0, C_MOMX, C_MOMY, C_MOMZ, C_ENERGY, C_VBX, C_VBY, C_VBZ, C_MPSI, N_CONS_MAX };
+// Cleaning scalar before V B, so that the potential schemes, which never evolve V B, stop at 6.
+enum Cons : int { C_MASS = 0, C_MOMX, C_MOMY, C_MOMZ, C_ENERGY, C_MPSI, C_VBX, C_VBY, C_VBZ, N_CONS_MAX };
 // Primitive (reconstructed) variables at a particle.
 enum Prim : int { W_RHO = 0, W_VX, W_VY, W_VZ, W_P, W_BX, W_BY, W_BZ, W_PSI, N_PRIM_MAX };
 inline constexpr int N_CONS_HYDRO = 5;
@@ -34,7 +35,7 @@ struct Particles {
   std::vector<double> pending;              // n x n_cons, exchanges received while inactive
   std::vector<double> prim;                 // n x n_prim, predicted primitives used by fluxes
   std::vector<double> grad;                 // n x n_grad x 3, gradients (limited after gradient_ghost)
-  std::vector<double> gmin, gmax;           // n x n_grad, neighbour extrema for the slope limiter
+  std::vector<double> gmin, gmax;           // n x n_prim, neighbour extrema for the slope limiter
   std::vector<double> rmax;                 // max neighbour distance (limiter reach)
   std::vector<double> vsig;                 // max pairwise signal speed
   std::vector<double> extra;                // n x n_extra scheme variables (A, or alpha/beta)
@@ -58,7 +59,7 @@ struct Particles {
     for (auto* a : {&x[0], &x[1], &x[2], &v[0], &v[1], &v[2]}) f(*a, 1);
     f(h, 1); f(omega, 1); f(domega_dh, 1); f(volume, 1); f(cond, 1); f(T, 9);
     f(cons, n_cons); f(dcons, n_cons); f(pending, n_cons); f(dt_eval, 1); f(prim, n_prim); f(grad, n_grad * 3);
-    f(gmin, n_grad); f(gmax, n_grad); f(rmax, 1); f(vsig, 1); f(extra, n_extra); f(aux, n_aux);
+    f(gmin, n_prim); f(gmax, n_prim); f(rmax, 1); f(vsig, 1); f(extra, n_extra); f(aux, n_aux);
     f(divB, 1); f(gradpsi, 3); f(ch, 1);
   }
   void permute(const std::vector<std::uint32_t>& order);  // new[k] = old[order[k]]

@@ -179,22 +179,23 @@ struct Passes {
     const double hi = p.h[i], hj = p.h[j];
     if (r2 >= hi * hi && r2 >= hj * hj) return;
     const double r = std::sqrt(r2);
-    const int ng = p.n_grad;
     // Extrema and reach over every particle sharing a face, for the slope limiter.
+    // (Only the primitives are limited, so only theirs are tracked.)
+    const int np = p.n_prim;
     if (ai) {
       p.rmax[i] = std::max(p.rmax[i], r);
-      for (int f = 0; f < ng; ++f) {
-        const double qj = gval(j, f);
-        p.gmin[i * ng + f] = std::min(p.gmin[i * ng + f], qj);
-        p.gmax[i * ng + f] = std::max(p.gmax[i * ng + f], qj);
+      for (int f = 0; f < np; ++f) {
+        const double qj = p.prim[j * np + f];
+        p.gmin[i * np + f] = std::min(p.gmin[i * np + f], qj);
+        p.gmax[i * np + f] = std::max(p.gmax[i * np + f], qj);
       }
     }
     if (aj) {
       p.rmax[j] = std::max(p.rmax[j], r);
-      for (int f = 0; f < ng; ++f) {
-        const double qi = gval(i, f);
-        p.gmin[j * ng + f] = std::min(p.gmin[j * ng + f], qi);
-        p.gmax[j * ng + f] = std::max(p.gmax[j * ng + f], qi);
+      for (int f = 0; f < np; ++f) {
+        const double qi = p.prim[i * np + f];
+        p.gmin[j * np + f] = std::min(p.gmin[j * np + f], qi);
+        p.gmax[j * np + f] = std::max(p.gmax[j * np + f], qi);
       }
     }
     if (ai && r < hi) {
@@ -253,7 +254,7 @@ struct Passes {
       const double dq = gn * reach;
       if (!(dq > 0)) continue;
       const double q = gval(i, f);
-      const double room = std::min(p.gmax[i * ng + f] - q, q - p.gmin[i * ng + f]);
+      const double room = std::min(p.gmax[i * p.n_prim + f] - q, q - p.gmin[i * p.n_prim + f]);
       const double alpha = std::clamp(cfg.beta * room / dq, 0.0, 1.0);
       for (int d = 0; d < Dim; ++d) g[d] *= alpha;
     }

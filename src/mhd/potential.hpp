@@ -22,6 +22,7 @@ struct SmoothedPotential : FieldFaces {
   // magnetic part at the predicted state.
   static constexpr int AUX_BD = 0, AUX_NUM = 3, AUX_DEN = 6, AUX_EK = 7;
   template <int Dim> static constexpr int n_aux() { return 8; }
+  static constexpr int n_cons = C_MPSI + 1;  // no V B: B follows from the potentials
 
   static std::vector<tasks::TaskGraph::ExtraPass> extra_passes(const PhysicsConfig&) {
     using tasks::TaskType;
@@ -35,7 +36,6 @@ struct SmoothedPotential : FieldFaces {
     for (int d = 0; d < 3; ++d) {
       p.prim[i * p.n_prim + W_BX + d] = ic.B[i][d];
       b2 += ic.B[i][d] * ic.B[i][d];
-      c[C_VBX + d] = 0;  // unused: B follows from the potentials
     }
     c[C_ENERGY] += 0.5 * V * b2;
     c[C_MPSI] = 0;
@@ -172,8 +172,11 @@ struct SmoothedPotential : FieldFaces {
       if (ch > 0) damp = p.cons[i * p.n_cons + C_MPSI] * cfg.cr * ch / effective_size<Dim>(p.volume[i]) * dt;
       du[C_MPSI] -= D * q[W_RHO] * ch * ch + damp;
     }
-    for (int d = 0; d < 3; ++d) du[C_VBX + d] = 0;
   }
+
+  // B is what the potentials give: nothing to reset.
+  template <int Dim>
+  static void reset_field(Particles&, const std::array<double, 3>&, std::size_t) {}
 
   template <int Dim>
   static void field_at(const Particles& p, const PhysicsConfig&, std::size_t i, double* b) {

@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <unordered_map>
 #include <stdexcept>
 
 #include "config/params.hpp"
@@ -73,6 +74,7 @@ class Engine final : public Simulation {
     // of each particle then applies, as KDK asks.
     initial_ = true;
     run_graph(0, nullptr);
+    reset_initial_energy();
     assign_bins(0, false);
     if (!global_step_) limit_bins(0);
     for (std::size_t i = 0; i < p_.n; ++i) {
@@ -259,7 +261,7 @@ class Engine final : public Simulation {
 
   void load(const InitialConditions& ic) {
     const std::size_t n = ic.size();
-    p_.n_cons = S::has_B ? N_CONS_MAX : N_CONS_HYDRO;
+    p_.n_cons = S::n_cons;
     p_.n_prim = S::has_B ? N_PRIM_MAX : N_PRIM_HYDRO;
     p_.n_extra = S::template n_extra<Dim>();
     if constexpr (S::has_B) p_.n_aux = S::template n_aux<Dim>();
@@ -285,6 +287,9 @@ class Engine final : public Simulation {
         v2 += p_.v[d][i] * p_.v[d][i];
       }
       c[C_ENERGY] = m * (ic.P[i] / ((gamma - 1.0) * rho) + 0.5 * v2);
+      ic_u_.push_back(ic.P[i] / ((gamma - 1.0) * rho));
+      ic_B_.push_back(ic.B[i]);
+      ic_id_.push_back(ic.id[i]);
       if constexpr (S::has_B) S::template load<Dim>(p_, cfg_, ic, i, V);
     }
     for (int d = 0; d < 3; ++d) cfg_.B0[d] = ic.B0[d];
@@ -384,6 +389,31 @@ class Engine final : public Simulation {
       }
       p_.min_ngb_bin[i] = Timeline::max_depth;
     }
+  }
+
+  // The initial conditions give u and B; the total energy must use the B the scheme actually
+  // has (the kernel volumes' V B for direct, the smoothed curl A for vp) or the difference would
+  // appear as spurious pressure.
+  void reset_initial_energy() {
+    const int nc = p_.n_cons;
+    // The cells have reordered the particles since loading: find their initial values by id.
+    std::unordered_map<std::uint64_t, std::size_t> load_index;
+    for (std::size_t k = 0; k < ic_id_.size(); ++k) load_index[ic_id_[k]] = k;
+    for (std::size_t i = 0; i < p_.n; ++i) {
+      const std::size_t k = load_index.at(p_.id[i]);
+      double* c = &p_.cons[i * nc];
+      double v2 = 0;
+      for (int d = 0; d < 3; ++d) v2 += p_.v[d][i] * p_.v[d][i];
+      double em = 0;
+      if constexpr (S::has_B) {
+        S::template reset_field<Dim>(p_, ic_B_[k], i);
+        em = S::template magnetic_energy<Dim>(p_, cfg_, i);
+      }
+      c[C_ENERGY] = c[C_MASS] * (ic_u_[k] + 0.5 * v2) + em;
+    }
+    ic_id_.clear();
+    ic_u_.clear();
+    ic_B_.clear();
   }
 
   // The time-step limiter (Saitoh & Makino 2009; SWIFT's limiter tasks): no particle may sit
@@ -585,7 +615,8 @@ class Engine final : public Simulation {
       std::fill(&p_.T[i * 9], &p_.T[i * 9] + 9, 0.0);
       std::fill(&p_.grad[i * ng * 3], &p_.grad[i * ng * 3] + ng * 3, 0.0);
       p_.rmax[i] = 0;
-      for (int f = 0; f < ng; ++f) p_.gmin[i * ng + f] = p_.gmax[i * ng + f] = P.gval(i, f);
+      const int np = p_.n_prim;
+      for (int f = 0; f < np; ++f) p_.gmin[i * np + f] = p_.gmax[i * np + f] = p_.prim[i * np + f];
     });
     refresh_cell_hmax(c);
   }
@@ -661,6 +692,9 @@ class Engine final : public Simulation {
   std::unique_ptr<tbb::global_control> control_;
   std::unique_ptr<io::RunOutput> out_;
   std::vector<double> dt_want_;
+  std::vector<double> ic_u_;                 // initial specific energies and fields, until the
+  std::vector<std::array<double, 3>> ic_B_;  // first evaluation has the volumes
+  std::vector<std::uint64_t> ic_id_;
   std::unique_ptr<tasks::TaskGraph> last_graph_;
   bool global_step_ = true;
   long woken_ = 0;

@@ -2,6 +2,7 @@
 // MHD.scheme: direct — GIZMO's meshless MHD (Hopkins & Raives 2016, MNRAS 455, 51): V B evolved
 // by the HLLD face fluxes, with the Powell 8-wave source and Dedner cleaning of the paper's
 // Eq. 3 as face-integrated in Eq. 14-16, the cleaning speed of Eq. 17 and tau_i = L_i/(c_r c_h,i).
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <numbers>
@@ -19,6 +20,7 @@ namespace vpmhd::mhd {
 // The face physics shared by every scheme that carries a magnetic field.
 struct FieldFaces {
   static constexpr bool has_B = true;
+  static constexpr int n_cons = N_CONS_MAX;
 
   static std::atomic<long>& fallbacks() {
     static std::atomic<long> n{0};
@@ -170,6 +172,11 @@ struct Direct : FieldFaces {
   template <int Dim>
   static void field_at(const Particles& p, const PhysicsConfig&, std::size_t i, double* b) {
     for (int d = 0; d < 3; ++d) b[d] = p.cons[i * p.n_cons + C_VBX + d] / p.volume[i];
+  }
+  // The initial field on the kernel volumes (the ICs' m/rho differs from them slightly).
+  template <int Dim>
+  static void reset_field(Particles& p, const std::array<double, 3>& B, std::size_t i) {
+    for (int d = 0; d < 3; ++d) p.cons[i * p.n_cons + C_VBX + d] = p.volume[i] * B[d];
   }
   template <int Dim>
   static double magnetic_energy(const Particles& p, const PhysicsConfig&, std::size_t i) {
