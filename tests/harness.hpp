@@ -15,6 +15,7 @@
 #include "geometry/walk.hpp"
 #include "hydro/passes.hpp"
 #include "mhd/none/scheme.hpp"
+#include "time/simulation.hpp"
 
 namespace vpmhd::test {
 
@@ -121,6 +122,23 @@ struct TempDir {
 
 inline config::Params scene_params(const std::string& scene, std::vector<std::string> sets) {
   return app::load_params("", std::move(sets), scene);
+}
+
+// A silent in-memory run of a built-in scene with --set style overrides.
+inline std::unique_ptr<Simulation> quiet_sim(const std::string& scene, std::vector<std::string> sets) {
+  sets.push_back("Statistics.progress=false");
+  RunOptions o;
+  o.quiet = true;
+  o.write_output = false;
+  static std::vector<std::unique_ptr<config::Params>> keep;  // a Simulation refers to its parameters
+  keep.push_back(std::make_unique<config::Params>(scene_params(scene, std::move(sets))));
+  return make_simulation(*keep.back(), o);
+}
+
+inline const io::Dataset& field(const std::vector<io::Dataset>& ds, const std::string& name) {
+  for (const auto& d : ds)
+    if (d.name == name) return d;
+  throw std::runtime_error("no dataset " + name);
 }
 
 }  // namespace vpmhd::test

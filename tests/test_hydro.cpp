@@ -14,22 +14,13 @@ using namespace vpmhd;
 
 namespace {
 
-std::unique_ptr<Simulation> quiet_sim(const std::string& scene, std::vector<std::string> sets) {
-  sets.push_back("Statistics.progress=false");
-  RunOptions o;
-  o.quiet = true;
-  o.write_output = false;
-  static std::vector<config::Params> keep;  // Simulation keeps a reference to its parameters
-  keep.push_back(test::scene_params(scene, sets));
-  return make_simulation(keep.back(), o);
-}
 
 struct Drift {
   double mass, mom, energy;
 };
 
 Drift conservation_run(int dim, const std::string& scheme, int res, int steps) {
-  auto sim = quiet_sim("uniform", {"Scene.dimension=" + std::to_string(dim), "Scene.resolution=" + std::to_string(res),
+  auto sim = test::quiet_sim("uniform", {"Scene.dimension=" + std::to_string(dim), "Scene.resolution=" + std::to_string(res),
                                    "Hydro.scheme=" + scheme, "Scene.perturbation=0.3",
                                    "TimeIntegration.max_steps=" + std::to_string(steps)});
   sim->initialise();
@@ -50,7 +41,7 @@ Drift conservation_run(int dim, const std::string& scheme, int res, int steps) {
 }
 
 double sod_l1(int res) {
-  auto sim = quiet_sim("sod_1d", {"Scene.resolution=" + std::to_string(res)});
+  auto sim = test::quiet_sim("sod_1d", {"Scene.resolution=" + std::to_string(res)});
   while (sim->step()) {
   }
   REQUIRE(sim->time() == Approx(0.2).epsilon(1e-15));
@@ -101,7 +92,7 @@ TEST_CASE("sod_1d: L1(rho) against the exact solution and its convergence", "[va
 
 TEST_CASE("1 and 2 threads agree after 20 steps", "[regression][tasks]") {
   auto run = [](int threads) {
-    auto sim = quiet_sim("gresho_2d", {"Scene.resolution=48", "TimeIntegration.max_steps=20",
+    auto sim = test::quiet_sim("gresho_2d", {"Scene.resolution=48", "TimeIntegration.max_steps=20",
                                        "Runtime.threads=" + std::to_string(threads), "Runtime.task_size=64"});
     while (sim->step()) {
     }

@@ -12,22 +12,7 @@ using namespace vpmhd;
 
 namespace {
 
-std::unique_ptr<Simulation> mhd_sim(const std::string& scene, std::vector<std::string> sets) {
-  sets.push_back("Statistics.progress=false");
-  RunOptions o;
-  o.quiet = true;
-  o.write_output = false;
-  static std::vector<config::Params> keep;  // a Simulation refers to its parameters
-  keep.push_back(test::scene_params(scene, sets));
-  return make_simulation(keep.back(), o);
-}
 
-const io::Dataset& field(const std::vector<io::Dataset>& ds, const std::string& name) {
-  for (const auto& d : ds)
-    if (d.name == name) return d;
-  FAIL("no dataset " << name);
-  return ds.front();
-}
 
 struct BrioWuErrors {
   double l1_rho, l1_by, max_dbx;
@@ -48,7 +33,7 @@ double interp(const std::vector<double>& x, const std::vector<double>& y, double
 }
 
 BrioWuErrors brio_wu_errors(const std::string& hydro, const std::string& scheme) {
-  auto sim = mhd_sim("brio_wu_1d", {"Hydro.scheme=" + hydro, "MHD.scheme=" + scheme});
+  auto sim = test::quiet_sim("brio_wu_1d", {"Hydro.scheme=" + hydro, "MHD.scheme=" + scheme});
   while (sim->step()) {
   }
   REQUIRE(sim->time() == Approx(0.2).epsilon(1e-15));
@@ -59,9 +44,9 @@ BrioWuErrors brio_wu_errors(const std::string& hydro, const std::string& scheme)
     rb.push_back(q.By);
   }
   const auto ds = sim->export_datasets();
-  const auto& X = field(ds, "Coordinates");
-  const auto& R = field(ds, "Density");
-  const auto& B = field(ds, "MagneticField");
+  const auto& X = test::field(ds, "Coordinates");
+  const auto& R = test::field(ds, "Density");
+  const auto& B = test::field(ds, "MagneticField");
   BrioWuErrors e{0, 0, 0};
   int n = 0;
   for (std::size_t i = 0; i < X.rows; ++i) {
@@ -96,7 +81,7 @@ TEST_CASE("Brio-Wu 1D with direct MHD against the FV reference", "[validation][m
 
 TEST_CASE("Orszag-Tang 2D at 64x64 to t=0.5: conservation and point symmetry", "[regression][mhd]") {
   auto run = [](bool powell) {
-    auto sim = mhd_sim("orszag_tang_2d", {"Scene.resolution=64", "TimeIntegration.time_end=0.5", "Snapshots.times=[]",
+    auto sim = test::quiet_sim("orszag_tang_2d", {"Scene.resolution=64", "TimeIntegration.time_end=0.5", "Snapshots.times=[]",
                                           std::string("MHD.powell=") + (powell ? "true" : "false")});
     sim->initialise();
     const Totals t0 = sim->totals();
@@ -118,9 +103,9 @@ TEST_CASE("Orszag-Tang 2D at 64x64 to t=0.5: conservation and point symmetry", "
     CHECK(de < 0.04);         // Powell and Dedner energy terms are not conservative: 2.7% measured
     // Point symmetry rho(x,y) = rho(1-x,1-y): pair each lattice particle with its mirror image.
     const auto ds = sim->export_datasets();
-    const auto& X = field(ds, "Coordinates");
-    const auto& R = field(ds, "Density");
-    const auto& ID = field(ds, "ParticleIDs");
+    const auto& X = test::field(ds, "Coordinates");
+    const auto& R = test::field(ds, "Density");
+    const auto& ID = test::field(ds, "ParticleIDs");
     const int n = 64;
     std::vector<std::size_t> at(X.rows);
     for (std::size_t i = 0; i < X.rows; ++i) at[static_cast<std::size_t>(ID.i[i] - 1)] = i;
@@ -153,7 +138,7 @@ TEST_CASE("Orszag-Tang 2D at 64x64 to t=0.5: conservation and point symmetry", "
 
 TEST_CASE("constrained gradients lower the divergence error of direct on Orszag-Tang", "[regression][mhd]") {
   auto mean_divb = [](const std::string& scheme) {
-    auto sim = mhd_sim("orszag_tang_2d", {"Scene.resolution=64", "TimeIntegration.time_end=0.5", "Snapshots.times=[]",
+    auto sim = test::quiet_sim("orszag_tang_2d", {"Scene.resolution=64", "TimeIntegration.time_end=0.5", "Snapshots.times=[]",
                                           "MHD.scheme=" + scheme});
     while (sim->step()) {
     }

@@ -13,29 +13,14 @@ using namespace vpmhd;
 
 namespace {
 
-std::unique_ptr<Simulation> ts_sim(const std::string& scene, std::vector<std::string> sets) {
-  sets.push_back("Statistics.progress=false");
-  RunOptions o;
-  o.quiet = true;
-  o.write_output = false;
-  static std::vector<config::Params> keep;  // a Simulation refers to its parameters
-  keep.push_back(test::scene_params(scene, sets));
-  return make_simulation(keep.back(), o);
-}
 
-const io::Dataset& field(const std::vector<io::Dataset>& ds, const std::string& name) {
-  for (const auto& d : ds)
-    if (d.name == name) return d;
-  FAIL("no dataset " << name);
-  return ds.front();
-}
 
 // Radius of the peak of the annulus-averaged density (200 bins to r = 0.5), refined by a
 // parabola through the peak bin and its neighbours.
 double shock_radius(const Simulation& sim) {
   const auto ds = sim.export_datasets();
-  const auto& X = field(ds, "Coordinates");
-  const auto& R = field(ds, "Density");
+  const auto& X = test::field(ds, "Coordinates");
+  const auto& R = test::field(ds, "Density");
   const int nb = 200;
   std::vector<double> s(nb, 0.0), c(nb, 0.0);
   for (std::size_t i = 0; i < X.rows; ++i) {
@@ -64,7 +49,7 @@ TEST_CASE("mixed time bins conserve mass momentum and energy to round-off", "[re
                         Case{"sedov_2d", "mfm", "direct"}, Case{"sedov_2d", "mfv", "direct"}}) {
     // The MHD runs are a magnetised blast; Powell and Dedner are off because their sources are
     // not conservative by design.
-    auto sim = ts_sim(k.scene, {"Scene.resolution=48", std::string("Hydro.scheme=") + k.hydro,
+    auto sim = test::quiet_sim(k.scene, {"Scene.resolution=48", std::string("Hydro.scheme=") + k.hydro,
                                 std::string("MHD.scheme=") + k.mhd, "TimeIntegration.max_steps=100",
                                 "MHD.powell=false", "MHD.dedner=false", "MHD.B0=[0.02, 0.01, 0]"});
     sim->initialise();
@@ -91,7 +76,7 @@ TEST_CASE("mixed time bins conserve mass momentum and energy to round-off", "[re
 }
 
 TEST_CASE("the time-step limiter keeps neighbours within 2 bins on sedov_2d", "[regression][timestep]") {
-  auto sim = ts_sim("sedov_2d", {"Scene.resolution=64"});
+  auto sim = test::quiet_sim("sedov_2d", {"Scene.resolution=64"});
   int worst = 0;
   while (sim->step()) worst = std::max(worst, sim->max_bin_gap());
   WARN("sedov_2d 64x64: largest neighbour bin gap at any evaluation " << worst << ", particles woken "
@@ -105,7 +90,7 @@ TEST_CASE("sedov_2d shock radius within 2 percent of Sedov-Taylor in both steppi
   // which reproduces Kamm & Timmes' alpha = 0.5643).
   const double R_exact = 1.15379 * std::pow(0.1 * 0.1, 0.25);
   for (const char* global : {"false", "true"}) {
-    auto sim = ts_sim("sedov_2d", {"Scene.resolution=256", std::string("TimeIntegration.global_step=") + global,
+    auto sim = test::quiet_sim("sedov_2d", {"Scene.resolution=256", std::string("TimeIntegration.global_step=") + global,
                                    "Snapshots.times=[]"});
     while (sim->step()) {
     }

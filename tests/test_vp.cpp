@@ -66,29 +66,14 @@ double div_curl(double jitter) {
   return worst;
 }
 
-std::unique_ptr<Simulation> vp_sim(const std::string& scene, std::vector<std::string> sets) {
-  sets.push_back("Statistics.progress=false");
-  RunOptions o;
-  o.quiet = true;
-  o.write_output = false;
-  static std::vector<config::Params> keep;  // a Simulation refers to its parameters
-  keep.push_back(test::scene_params(scene, sets));
-  return make_simulation(keep.back(), o);
-}
 
-const io::Dataset& field(const std::vector<io::Dataset>& ds, const std::string& name) {
-  for (const auto& d : ds)
-    if (d.name == name) return d;
-  FAIL("no dataset " << name);
-  return ds.front();
-}
 
 double max_dbx(const std::string& scene, const std::string& scheme, int res) {
-  auto sim = vp_sim(scene, {"MHD.scheme=" + scheme, "Scene.resolution=" + std::to_string(res)});
+  auto sim = test::quiet_sim(scene, {"MHD.scheme=" + scheme, "Scene.resolution=" + std::to_string(res)});
   while (sim->step()) {
   }
   const auto ds = sim->export_datasets();
-  const auto& B = field(ds, "MagneticField");
+  const auto& B = test::field(ds, "MagneticField");
   double m = 0;
   for (std::size_t i = 0; i < B.rows; ++i) m = std::max(m, std::fabs(B.f[3 * i] - 0.75));
   return m;
@@ -116,7 +101,7 @@ TEST_CASE("smoothing reproduces a uniform field and a mean field stays uniform w
   const double B0[3] = {0.3, -0.2, 0.1};
   auto worst = [&](const Simulation& sim) {
     const auto ds = sim.export_datasets();
-    const auto& B = field(ds, "MagneticField");
+    const auto& B = test::field(ds, "MagneticField");
     double w = 0;
     for (std::size_t i = 0; i < B.rows; ++i)
       for (int d = 0; d < 3; ++d) w = std::max(w, std::fabs(B.f[3 * i + d] - B0[d]));
@@ -128,11 +113,11 @@ TEST_CASE("smoothing reproduces a uniform field and a mean field stays uniform w
       const std::string common[] = {"MHD.scheme=" + std::string(scheme), "Scene.dimension=" + std::to_string(dim), res,
                                     "MHD.B0=[0.3, -0.2, 0.1]"};
       // (a) a disordered set: the normalised convolution of Eq. 20 returns a uniform B_d exactly.
-      auto a = vp_sim("uniform", {common[0], common[1], common[2], common[3], "Scene.perturbation=0.3"});
+      auto a = test::quiet_sim("uniform", {common[0], common[1], common[2], common[3], "Scene.perturbation=0.3"});
       a->initialise();
       // (b) a lattice moving through the periodic boundaries: A' changes by the same v x B0 dt on
       // every particle, so B stays B0 with no artefact where particles wrap around.
-      auto b = vp_sim("uniform", {common[0], common[1], common[2], common[3], "Scene.perturbation=0",
+      auto b = test::quiet_sim("uniform", {common[0], common[1], common[2], common[3], "Scene.perturbation=0",
                                   "Scene.velocity=[0.7, -0.4, 0.25]", "TimeIntegration.max_steps=40"});
       b->initialise();
       while (b->step()) {
@@ -159,7 +144,7 @@ TEST_CASE("Brio-Wu: vp keeps Bx = 0.75 far better than direct", "[validation][vp
 
 TEST_CASE("field_loop_2d at 128x64: vp keeps more magnetic energy than direct and cg", "[validation][vp]") {
   auto fraction = [](const std::string& scheme) {
-    auto sim = vp_sim("field_loop_2d", {"MHD.scheme=" + scheme, "Scene.resolution=64", "Snapshots.times=[]"});
+    auto sim = test::quiet_sim("field_loop_2d", {"MHD.scheme=" + scheme, "Scene.resolution=64", "Snapshots.times=[]"});
     while (sim->step()) {
     }
     REQUIRE(sim->time() == Approx(2.0).epsilon(1e-15));
@@ -175,7 +160,7 @@ TEST_CASE("field_loop_2d at 128x64: vp keeps more magnetic energy than direct an
 
 TEST_CASE("vp runs: Orszag-Tang 2D to t=1 and 3D to t=0.5 with energy bounded", "[regression][vp]") {
   auto run = [](const std::string& scene, std::vector<std::string> sets) {
-    auto sim = vp_sim(scene, std::move(sets));
+    auto sim = test::quiet_sim(scene, std::move(sets));
     sim->initialise();
     const double e0 = sim->totals().e_total();
     while (sim->step()) {
@@ -194,7 +179,7 @@ TEST_CASE("vp runs: Orszag-Tang 2D to t=1 and 3D to t=0.5 with energy bounded", 
 
 TEST_CASE("2D and 3D vp agree on a thin periodic 3D slab", "[validation][vp]") {
   auto density = [](const std::string& scene, std::vector<std::string> sets) {
-    auto sim = vp_sim(scene, std::move(sets));
+    auto sim = test::quiet_sim(scene, std::move(sets));
     while (sim->step()) {
     }
     return sim->export_datasets();
@@ -205,8 +190,8 @@ TEST_CASE("2D and 3D vp agree on a thin periodic 3D slab", "[validation][vp]") {
                                             "Scene.eps_p=0", "TimeIntegration.time_end=0.2", "Snapshots.times=[]"});
   // Bin both densities on a 16^2 grid and compare (the particle sets differ).
   auto grid = [](const std::vector<io::Dataset>& ds) {
-    const auto& X = field(ds, "Coordinates");
-    const auto& R = field(ds, "Density");
+    const auto& X = test::field(ds, "Coordinates");
+    const auto& R = test::field(ds, "Density");
     std::vector<double> s(256, 0.0), c(256, 0.0);
     for (std::size_t i = 0; i < X.rows; ++i) {
       const int gx = std::min(15, static_cast<int>(X.f[3 * i] * 16)), gy = std::min(15, static_cast<int>(X.f[3 * i + 1] * 16));
