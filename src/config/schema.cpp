@@ -43,8 +43,7 @@ std::vector<ParamSpec> build() {
               "orszag_tang_3d: 0 for the unit cube, else a periodic slab this many lattice layers thick"),
       real("Scene.eps_p", "0.2", 0, 1, "perturbation amplitude of the scene (its meaning is scene-specific)"),
       real("Scene.perturbation", "0.0", 0, 1, "relative lattice/velocity perturbation used by test scenes"),
-      integer("Scene.seed", "42", 0, 2147483647, "random seed of perturbations and random lattices"),
-      text("Scene.lattice", "square", "initial particle lattice", {"square", "random"}),
+      integer("Scene.seed", "42", 0, 2147483647, "random seed of the perturbations"),
       integer("Scene.dimension", "0", 0, 3, "0 = the scene's native dimension"),
 
       // Hydro
@@ -62,7 +61,6 @@ std::vector<ParamSpec> build() {
       flag("MHD.dedner", "true", "Dedner divergence cleaning"),
       real("MHD.dedner_ch_factor", "0.5", 0, 10, "c_h = factor * max signal speed"),
       real("MHD.dedner_cr", "0.03", 0, 10, "damping: tau = L/(c_r c_h)"),
-      text("MHD.dedner_tau_mode", "paper", "definition of the Dedner damping time", {"paper", "gizmo"}),
       integer("MHD.cg_iterations", "3", 0, 100, "constrained-gradient iterations per step"),
       real("MHD.cg_tolerance", "1e-3", 0, 1, "constrained-gradient convergence tolerance"),
       flag("MHD.vp_smoothing", "true", "smooth the vector potential before taking its curl"),
@@ -83,7 +81,6 @@ std::vector<ParamSpec> build() {
       integer("TimeIntegration.max_steps", "0", 0, 1e12, "0 = unlimited"),
       flag("TimeIntegration.global_step", "true",
            "true: every particle on the smallest step (for comparison); false: hierarchical individual steps"),
-      integer("TimeIntegration.max_bin_levels", "10", 0, 50, "number of time-bin levels below the largest step"),
       real("TimeIntegration.dt_min", "1e-12", 0, 1e30, "smallest allowed time step"),
       real("TimeIntegration.dt_max", "1e30", 0, 1e30, "largest allowed time step"),
 
@@ -100,15 +97,13 @@ std::vector<ParamSpec> build() {
       flag("Statistics.progress", "true", "per-step progress lines on stdout"),
 
       // Restarts
-      flag("Restarts.enabled", "false", "write restart checkpoints"),
-      integer("Restarts.every_steps", "0", 0, 1e12, "steps between checkpoints"),
+      flag("Restarts.enabled", "false", "restart checkpoints: not available yet, so only false is accepted"),
 
       // Runtime
       integer("Runtime.threads", "0", 0, 4096, "0 = all cores"),
       integer("Runtime.cell_split_size", "32", 1, 1e6, "max particles in a tree leaf"),
       integer("Runtime.task_size", "256", 1, 1e7, "target particles per top-level cell"),
       flag("Runtime.serial", "false", "run tasks one after another in a fixed order, for debugging"),
-      flag("Runtime.verbose", "false", "extra diagnostic output"),
 
       // TaskDump
       flag("TaskDump.enabled", "false", "dump task timings at TaskDump.steps"),

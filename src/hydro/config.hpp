@@ -22,7 +22,6 @@ struct PhysicsConfig {
   bool dedner = true;
   double ch_factor = 0.5;      // c_h = ch_factor * max signal speed
   double cr = 0.03;            // tau = L / (c_r c_h)
-  bool tau_gizmo = false;
   int cg_iterations = 3;
   double cg_tolerance = 1e-3;
   bool vp_smoothing = true;

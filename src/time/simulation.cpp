@@ -26,7 +26,6 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.dedner = prm.get_bool("MHD.dedner");
   c.ch_factor = prm.get_double("MHD.dedner_ch_factor");
   c.cr = prm.get_double("MHD.dedner_cr");
-  c.tau_gizmo = prm.get_string("MHD.dedner_tau_mode") == "gizmo";
   c.cg_iterations = static_cast<int>(prm.get_int("MHD.cg_iterations"));
   c.cg_tolerance = prm.get_double("MHD.cg_tolerance");
   c.vp_smoothing = prm.get_bool("MHD.vp_smoothing");
@@ -34,6 +33,8 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
 }
 
 std::unique_ptr<Simulation> make_simulation(const config::Params& prm, const RunOptions& opts) {
+  if (prm.get_bool("Restarts.enabled"))
+    throw config::ParamError("Restarts.enabled=true: checkpoints are not available in this version; allowed: false");
   InitialConditions ic = make_scene(prm);
   const std::string scheme = prm.get_string("MHD.scheme");
   switch (ic.box.dim) {
