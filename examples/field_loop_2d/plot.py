@@ -32,11 +32,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import matplotlib.tri as mtri  # noqa: E402
 import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
+import maps  # noqa: E402
 import vpmhd_snap  # noqa: E402
 
 A0 = 1e-3
@@ -46,40 +46,8 @@ VELOCITY = np.array([2.0, 1.0])
 EMAG_ANALYTIC = 0.5 * A0 ** 2 * np.pi * R_LOOP ** 2
 
 
-def run_label(snap, directory):
-    """e.g. 'vp-MFM' from the snapshot's parameters (the directory name when there are none)."""
-    hydro = snap["params"].get("Hydro:scheme", "")
-    mhd = snap["params"].get("MHD:scheme", "")
-    if not hydro and not mhd:
-        return os.path.basename(os.path.normpath(directory))
-    return "-".join(p for p in (mhd if mhd != "none" else "", hydro.upper()) if p)
-
-
-def unique_labels(labels, dirs):
-    return [f"{lab} ({os.path.basename(os.path.normpath(d))})" if labels.count(lab) > 1 else lab
-            for lab, d in zip(labels, dirs)]
-
-
 def analytic_centre(t, box):
     return (CENTER0 + VELOCITY * t) % box
-
-
-def with_periodic_ghosts(pos, box, values, margin=0.04):
-    """Positions and values plus the periodic images within margin*box outside the box, so
-    that a triangulation covers the whole box (clipped to it by the axis limits)."""
-    m = margin * box
-    pts, idx = [pos], [np.arange(len(pos))]
-    for sx in (-1, 0, 1):
-        for sy in (-1, 0, 1):
-            if sx == 0 and sy == 0:
-                continue
-            shifted = pos + np.array([sx, sy]) * box
-            sel = np.nonzero((shifted[:, 0] > -m[0]) & (shifted[:, 0] < box[0] + m[0])
-                             & (shifted[:, 1] > -m[1]) & (shifted[:, 1] < box[1] + m[1]))[0]
-            pts.append(shifted[sel])
-            idx.append(sel)
-    idx = np.concatenate(idx)
-    return np.concatenate(pts), values[idx]
 
 
 def map_data(snap):
@@ -151,20 +119,20 @@ def main(argv=None):
             stats = None
         runs.append((d, first, last, stats))
     if labels is None:
-        labels = unique_labels([run_label(r[1], r[0]) for r in runs], args.output_dirs)
+        labels = maps.unique_labels([maps.run_label(r[1], r[0]) for r in runs], args.output_dirs)
 
     # Numbers, and the data for the maps.
     results = {}
-    maps = []  # [run] -> [(triangulation, |B| with ghosts, time, box), ...] for first, last
+    map_rows = []  # [run] -> [(triangulation, |B| with ghosts, time, box), ...] for first, last
     for (d, first, last, stats), label in zip(runs, labels):
         row = []
         for s in (first, last):
             pos, box, bmag, _ = map_data(s)
             spacing = float(np.mean(np.sqrt(s["Volume"])))
-            gpos, gb = with_periodic_ghosts(pos, box, bmag,
-                                            margin=np.maximum(0.04, 3.0 * spacing / box))
-            row.append((mtri.Triangulation(gpos[:, 0], gpos[:, 1]), gb, s["Time"], box))
-        maps.append(row)
+            tri, gb = maps.periodic_triangulation(pos, box, {"B": bmag},
+                                                  margin=np.maximum(0.04, 3.0 * spacing / box))
+            row.append((tri, gb["B"], s["Time"], box))
+        map_rows.append(row)
         pos, box, bmag, emag_last_snap = map_data(last)
         centre = weighted_centre(pos, box, bmag ** 2)
         expect = analytic_centre(last["Time"], box)
@@ -188,7 +156,7 @@ def main(argv=None):
 
     # Figure: per run two maps, then one E_mag panel spanning all rows.
     nrow = len(runs)
-    vmax = max(float(np.max(m[1])) for row in maps for m in row)
+    vmax = max(float(np.max(m[1])) for row in map_rows for m in row)
     fig = plt.figure(figsize=(11.5, max(3.2, 2.3 * nrow + 0.9)), layout="constrained")
     gs = fig.add_gridspec(nrow, 3, width_ratios=[1.0, 1.0, 0.85])
     pcs = []
@@ -196,17 +164,12 @@ def main(argv=None):
     for i in range(nrow):
         for j in range(2):
             ax = fig.add_subplot(gs[i, j])
-            tri, b, t, box = maps[i][j]
-            pc = ax.tripcolor(tri, b, shading="gouraud", cmap=args.cmap, vmin=0.0, vmax=vmax,
-                              rasterized=True)
+            tri, b, t, box = map_rows[i][j]
+            pc = maps.draw_map(ax, tri, b, args.cmap, 0.0, vmax)
             draw_loop_edge(ax, analytic_centre(t, box), box)
             pcs.append(pc)
             map_axes.append(ax)
-            ax.set_xlim(0, box[0])
-            ax.set_ylim(0, box[1])
-            ax.set_aspect("equal")
-            ax.set_xticks([])
-            ax.set_yticks([])
+            maps.frame_box(ax, box)
             ax.set_title(f"|B|  t = {t:.3g}", fontsize=9)
             if j == 0:
                 ax.set_ylabel(labels[i], fontsize=10)

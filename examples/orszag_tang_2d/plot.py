@@ -25,74 +25,24 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import matplotlib.tri as mtri  # noqa: E402
 import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
+import maps  # noqa: E402
 import vpmhd_snap  # noqa: E402
 
 CENTER = (0.5, 0.5)
 R_CENTER = 0.03
 SYM_GRID = 128
-GAMMA = 5.0 / 3.0
 FIELD_TEX = {"rho": r"$\rho$", "P": r"$P_{\rm gas}$", "B2": r"$|B|^2/2$"}
-
-
-def run_label(snap, directory):
-    """e.g. 'vp-MFM' from the snapshot's parameters (the directory name when there are none)."""
-    hydro = snap["params"].get("Hydro:scheme", "")
-    mhd = snap["params"].get("MHD:scheme", "")
-    if not hydro and not mhd:
-        return os.path.basename(os.path.normpath(directory))
-    return "-".join(p for p in (mhd if mhd != "none" else "", hydro.upper()) if p)
-
-
-def unique_labels(labels, dirs):
-    return [f"{lab} ({os.path.basename(os.path.normpath(d))})" if labels.count(lab) > 1 else lab
-            for lab, d in zip(labels, dirs)]
-
-
-def gamma_of(snap):
-    try:
-        return float(snap["params"]["Hydro:gamma"])
-    except (KeyError, ValueError):
-        return GAMMA
-
-
-def snapshot_times(files):
-    return np.array([vpmhd_snap.load(f, fields=[])["Time"] for f in files])
 
 
 def fields_of(snap):
     """Positions (wrapped into the box) and the mapped fields."""
     box = np.asarray(snap["BoxSize"], dtype=float)
     pos = snap["Coordinates"][:, :2] % box[:2]
-    rho = snap["Density"]
-    if "Pressure" in snap:
-        P = snap["Pressure"]
-    else:
-        P = (gamma_of(snap) - 1.0) * rho * snap["InternalEnergy"]
-    B = snap["MagneticField"] if "MagneticField" in snap else np.zeros((len(rho), 3))
-    return pos, box[:2], {"rho": rho, "P": P, "B2": 0.5 * np.sum(B * B, axis=1)}
-
-
-def with_periodic_ghosts(pos, box, values, margin=0.04):
-    """Positions and values plus the periodic images within margin*box outside the box, so
-    that a triangulation covers the whole box (clipped to it by the axis limits)."""
-    m = margin * box
-    pts, idx = [pos], [np.arange(len(pos))]
-    for sx in (-1, 0, 1):
-        for sy in (-1, 0, 1):
-            if sx == 0 and sy == 0:
-                continue
-            shifted = pos + np.array([sx, sy]) * box
-            sel = np.nonzero((shifted[:, 0] > -m[0]) & (shifted[:, 0] < box[0] + m[0])
-                             & (shifted[:, 1] > -m[1]) & (shifted[:, 1] < box[1] + m[1]))[0]
-            pts.append(shifted[sel])
-            idx.append(sel)
-    idx = np.concatenate(idx)
-    return np.concatenate(pts), {k: v[idx] for k, v in values.items()}
+    return pos, box[:2], maps.mhd_fields(snap)
 
 
 def central_pressure(pos, box, P):
@@ -150,20 +100,13 @@ def main(argv=None):
         if not files:
             print(f"{d}: no {args.basename}_NNNN.hdf5 snapshots", file=sys.stderr)
             return 1
-        tsnap = snapshot_times(files)
-        picks = []
-        for t in times:
-            k = int(np.argmin(np.abs(tsnap - t)))
-            if abs(tsnap[k] - t) > 1e-3 * max(1.0, abs(t)):
-                print(f"# {d}: no snapshot at t = {t:g}; using t = {tsnap[k]:g}", file=sys.stderr)
-            picks.append(vpmhd_snap.load(files[k]))
-        runs.append((d, picks))
+        runs.append((d, [vpmhd_snap.load(f) for f in maps.nearest_snapshots(d, files, times)]))
     if labels is None:
-        labels = unique_labels([run_label(p[0], d) for d, p in runs], args.output_dirs)
+        labels = maps.unique_labels([maps.run_label(p[0], d) for d, p in runs], args.output_dirs)
 
     # Numbers, and the data for the maps.
     results = {}
-    maps = []  # [run][time] -> (triangulation, {field: values}, time)
+    map_rows = []  # [run][time] -> (triangulation, {field: values}, time)
     for (d, picks), label in zip(runs, labels):
         results[label] = {}
         row = []
@@ -179,9 +122,9 @@ def main(argv=None):
                                    "B2_max": float(np.max(q["B2"]))}
             print(f"P_center[{label},{key}] = {pc:.6g}")
             print(f"sym[{label},{key}] = {sym:.6e}")
-            gpos, gq = with_periodic_ghosts(pos, box, {f: q[f] for f in fields})
-            row.append((mtri.Triangulation(gpos[:, 0], gpos[:, 1]), gq, t, box))
-        maps.append(row)
+            tri, gq = maps.periodic_triangulation(pos, box, {f: q[f] for f in fields})
+            row.append((tri, gq, t, box))
+        map_rows.append(row)
 
     # Colour scales shared down each (time, field) column.
     ncol = len(times) * len(fields)
@@ -189,7 +132,7 @@ def main(argv=None):
     lims = {}
     for j in range(len(times)):
         for f in fields:
-            vals = np.concatenate([maps[i][j][1][f] for i in range(nrow)])
+            vals = np.concatenate([map_rows[i][j][1][f] for i in range(nrow)])
             lims[(j, f)] = (float(np.min(vals)), float(np.max(vals)))
 
     size = 2.6
@@ -197,17 +140,12 @@ def main(argv=None):
                              squeeze=False, layout="constrained")
     for i in range(nrow):
         for j in range(len(times)):
-            tri, q, t, box = maps[i][j]
+            tri, q, t, box = map_rows[i][j]
             for m, f in enumerate(fields):
                 ax = axes[i, j * len(fields) + m]
                 vmin, vmax = lims[(j, f)]
-                pc = ax.tripcolor(tri, q[f], shading="gouraud", cmap=args.cmap,
-                                  vmin=vmin, vmax=vmax, rasterized=True)
-                ax.set_xlim(0, box[0])
-                ax.set_ylim(0, box[1])
-                ax.set_aspect("equal")
-                ax.set_xticks([])
-                ax.set_yticks([])
+                pc = maps.draw_map(ax, tri, q[f], args.cmap, vmin, vmax)
+                maps.frame_box(ax, box)
                 ax.set_title(f"{FIELD_TEX[f]}  t = {t:.3g}", fontsize=9)
                 if m == 0 and j == 0:
                     ax.set_ylabel(labels[i], fontsize=10)

@@ -32,14 +32,13 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import matplotlib.tri as mtri  # noqa: E402
 import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
+import maps  # noqa: E402
 import vpmhd_snap  # noqa: E402
 
-GAMMA = 5.0 / 3.0
 SLAB_TOLERANCE = 1.05
 AXES = "xyz"
 # (column title, field, plane axis): the in-plane coordinates are the other two axes, in order.
@@ -47,42 +46,11 @@ COLUMNS = [("P", "P", 0), ("P", "P", 1), ("P", "P", 2), (r"$\rho$", "rho", 2),
            (r"$|B|^2/2$", "B2", 2)]
 
 
-def run_label(snap, directory):
-    """e.g. 'vp-MFM' from the snapshot's parameters (the directory name when there are none)."""
-    hydro = snap["params"].get("Hydro:scheme", "")
-    mhd = snap["params"].get("MHD:scheme", "")
-    if not hydro and not mhd:
-        return os.path.basename(os.path.normpath(directory))
-    return "-".join(p for p in (mhd if mhd != "none" else "", hydro.upper()) if p)
-
-
-def unique_labels(labels, dirs):
-    return [f"{lab} ({os.path.basename(os.path.normpath(d))})" if labels.count(lab) > 1 else lab
-            for lab, d in zip(labels, dirs)]
-
-
-def gamma_of(snap):
-    try:
-        return float(snap["params"]["Hydro:gamma"])
-    except (KeyError, ValueError):
-        return GAMMA
-
-
-def snapshot_times(files):
-    return np.array([vpmhd_snap.load(f, fields=[])["Time"] for f in files])
-
-
 def fields_of(snap):
     """Positions (wrapped into the box), the box, the mapped fields and the volumes."""
     box = np.asarray(snap["BoxSize"], dtype=float)
     pos = snap["Coordinates"] % box
-    rho = snap["Density"]
-    if "Pressure" in snap:
-        P = snap["Pressure"]
-    else:
-        P = (gamma_of(snap) - 1.0) * rho * snap["InternalEnergy"]
-    B = snap["MagneticField"] if "MagneticField" in snap else np.zeros((len(rho), 3))
-    return pos, box, {"rho": rho, "P": P, "B2": 0.5 * np.sum(B * B, axis=1)}, snap["Volume"]
+    return pos, box, maps.mhd_fields(snap), snap["Volume"]
 
 
 def slab(pos, box, axis, half_width):
@@ -112,24 +80,6 @@ def merge_duplicates(p2, values, box2):
     return p2[first], {k: np.bincount(inv, weights=v) / cnt for k, v in values.items()}
 
 
-def with_periodic_ghosts(pos, box, values, margin=0.04):
-    """Positions and values plus the periodic images within margin*box outside the box, so
-    that a triangulation covers the whole box (clipped to it by the axis limits)."""
-    m = margin * box
-    pts, idx = [pos], [np.arange(len(pos))]
-    for sx in (-1, 0, 1):
-        for sy in (-1, 0, 1):
-            if sx == 0 and sy == 0:
-                continue
-            shifted = pos + np.array([sx, sy]) * box
-            sel = np.nonzero((shifted[:, 0] > -m[0]) & (shifted[:, 0] < box[0] + m[0])
-                             & (shifted[:, 1] > -m[1]) & (shifted[:, 1] < box[1] + m[1]))[0]
-            pts.append(shifted[sel])
-            idx.append(sel)
-    idx = np.concatenate(idx)
-    return np.concatenate(pts), {k: v[idx] for k, v in values.items()}
-
-
 def plane_slice(pos, box, q, axis, half_width, spacing):
     """Triangulation, field values (with ghosts), the in-plane box, the in-plane axes, the
     number of particles and the slab half-width used, for the plane axis = 0."""
@@ -137,8 +87,9 @@ def plane_slice(pos, box, q, axis, half_width, spacing):
     inplane = [a for a in range(3) if a != axis]
     box2 = box[inplane]
     p2, v2 = merge_duplicates(pos[np.ix_(sel, inplane)], {k: v[sel] for k, v in q.items()}, box2)
-    gp, gv = with_periodic_ghosts(p2, box2, v2, margin=np.maximum(0.04, 3.0 * spacing / box2))
-    return mtri.Triangulation(gp[:, 0], gp[:, 1]), gv, box2, inplane, len(sel), used
+    tri, gv = maps.periodic_triangulation(p2, box2, v2,
+                                          margin=np.maximum(0.04, 3.0 * spacing / box2))
+    return tri, gv, box2, inplane, len(sel), used
 
 
 def main(argv=None):
@@ -181,17 +132,10 @@ def main(argv=None):
         if times is None:
             picks = [files[-1]]
         else:
-            tsnap = snapshot_times(files)
-            picks = []
-            for t in times:
-                k = int(np.argmin(np.abs(tsnap - t)))
-                if abs(tsnap[k] - t) > 1e-3 * max(1.0, abs(t)):
-                    print(f"# {d}: no snapshot at t = {t:g}; using t = {tsnap[k]:g}",
-                          file=sys.stderr)
-                picks.append(files[k])
+            picks = maps.nearest_snapshots(d, files, times)
         runs.append((d, [vpmhd_snap.load(f) for f in picks]))
     if labels is None:
-        labels = unique_labels([run_label(p[0], d) for d, p in runs], args.output_dirs)
+        labels = maps.unique_labels([maps.run_label(p[0], d) for d, p in runs], args.output_dirs)
 
     # Numbers, and the slices.
     results = {}
@@ -245,11 +189,7 @@ def main(argv=None):
             ax = axes[i, m]
             tri, v, box2, inplane, n, _ = sl[axis]
             ax.set_title(f"{tex} on {AXES[axis]} = 0,  t = {t:.3g}", fontsize=8)
-            ax.set_xlim(0, box2[0])
-            ax.set_ylim(0, box2[1])
-            ax.set_aspect("equal")
-            ax.set_xticks([])
-            ax.set_yticks([])
+            maps.frame_box(ax, box2)
             ax.set_xlabel(AXES[inplane[0]], fontsize=8, labelpad=1)
             if m == 0:
                 ax.set_ylabel(f"{label}\n{AXES[inplane[1]]}", fontsize=9)
@@ -264,8 +204,7 @@ def main(argv=None):
             if vmax - vmin <= 1e-9 * scale:  # uniform to round-off (rho at t = 0): centred
                 pad = scale * 1e-3
                 vmin, vmax = vmin - pad, vmax + pad
-            pc = ax.tripcolor(tri, v[f], shading="gouraud", cmap=args.cmap,
-                              vmin=vmin, vmax=vmax, rasterized=True)
+            pc = maps.draw_map(ax, tri, v[f], args.cmap, vmin, vmax)
             cb = fig.colorbar(pc, ax=ax, location="bottom", shrink=0.85, aspect=18, pad=0.02)
             cb.ax.tick_params(labelsize=6)
             cb.ax.xaxis.get_offset_text().set_fontsize(6)
