@@ -67,7 +67,7 @@ struct MeshlessSetup {
   Passes<Dim, mhd::None> passes() {
     double w = 1e300;
     for (int d = 0; d < Dim; ++d) w = std::min(w, cells.width[d]);
-    return Passes<Dim, mhd::None>{p, cells, K, cfg, 0.0, w, &capped, &retries};
+    return Passes<Dim, mhd::None>{p, cells, K, cfg, w, &capped, &retries};
   }
   template <class Self, class Pair>
   void all_tasks(Self&& self_leaf, Pair&& pair_leaf) {

@@ -26,7 +26,6 @@ struct Passes {
   const Cells& cs;
   const Kernel<Dim>& K;
   const PhysicsConfig& cfg;
-  double pred_dt = 0;                 // predicted state: cons + pred_dt * dcons (Eq. 26)
   double hcap = 1e300;                // largest h the cell grid can serve this step
   std::atomic<bool>* h_capped = nullptr;
   std::atomic<long>* riemann_retries = nullptr;

@@ -111,7 +111,7 @@ class Engine final : public Simulation {
         ++per_bin[p_.bin[i]];
       }
     }
-    maybe_rebuild(ti_old, dt);
+    maybe_rebuild(dt);
     std::unique_ptr<tasks::TaskGraph> partial;
     if (active < static_cast<long>(p_.n)) {
       std::vector<char> cell_active(cells_.n_top, 0);
@@ -316,11 +316,10 @@ class Engine final : public Simulation {
     cells_ = build_cells(p_, box_, reach, task_size_, split_size_);
     graph_ = std::make_unique<tasks::TaskGraph>(cells_, S::extra_passes(cfg_));
     drift_since_rebuild_ = 0;
-    ++rebuilds_;
   }
 
   // Neighbours within max(h_i, h_j) must sit in adjacent top cells for the whole step.
-  void maybe_rebuild(std::int64_t, double dt) {
+  void maybe_rebuild(double dt) {
     double vmax = 0;
     const int nc = p_.n_cons;
     for (std::size_t i = 0; i < p_.n; ++i) {
@@ -355,7 +354,7 @@ class Engine final : public Simulation {
       hcap_ = 1e300;
       for (int d = 0; d < Dim; ++d) hcap_ = std::min(hcap_, cells_.width[d]);
     }
-    Passes<Dim, S> P{p_, cells_, K_, cfg_, 0.0, hcap_, &h_capped_, &retries_, ti_now, timeline_.tick_size()};
+    Passes<Dim, S> P{p_, cells_, K_, cfg_, hcap_, &h_capped_, &retries_, ti_now, timeline_.tick_size()};
     records_.clear();
     const std::function<void(const tasks::Task&)> body = [&](const tasks::Task& t) { execute(P, t); };
     graph->run(body, serial_, record, &records_);
@@ -647,7 +646,6 @@ class Engine final : public Simulation {
       p_.vsig[i] = 0;
       p_.divB[i] = 0;
       for (int d = 0; d < 3; ++d) p_.gradpsi[i * 3 + d] = 0;
-      p_.min_ngb_bin[i] = Timeline::max_depth;
     });
   }
 
@@ -705,7 +703,7 @@ class Engine final : public Simulation {
   std::atomic<long> retries_{0};
   bool serial_ = false, initialised_ = false;
   int split_size_ = 32, task_size_ = 256;
-  long max_steps_ = 0, steps_ = 0, updates_ = 0, rebuilds_ = 0;
+  long max_steps_ = 0, steps_ = 0, updates_ = 0;
   double dt_min_ = 0, dt_max_ = 1e30, dt_last_ = 0, hcap_ = 0, drift_since_rebuild_ = 0;
   bool initial_ = false;
   clock::time_point wall_start_ = clock::now();
