@@ -25,11 +25,17 @@ if(VPMHD_NATIVE)
   add_compile_options(-march=native)
 endif()
 if(VPMHD_ASAN)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  # vptr is left out: oneTBB's flow graph casts each finished task to its derived type after
+  # destroying it, to hand the memory to its allocator (graph_task::destruct_and_deallocate), and
+  # the vptr check reports that cast though nothing is read through it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(VPMHD_TSAN)
+  # The task graph then runs on tasks/thread_executor.hpp, whose synchronisation the sanitizer sees.
   add_compile_options(-fsanitize=thread -g)
+  add_compile_definitions(VPMHD_THREAD_SANITIZER)
   add_link_options(-fsanitize=thread)
 endif()
 
@@ -104,4 +110,9 @@ if(VPMHD_BUILD_TESTS)
       --reference-bin $<TARGET_FILE:vpmhd_reference>)
   set_tests_properties("verify.py --quick runs the speed and accuracy pipeline end to end"
     PROPERTIES LABELS "validation;verify" TIMEOUT 900)
+  add_test(NAME "kill -9 at every harmful place and at random moments, restart, bitwise the uninterrupted run"
+    COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/kill_trials.py --vpmhd $<TARGET_FILE:vpmhd>
+      --work ${CMAKE_BINARY_DIR}/kill_trials)
+  set_tests_properties("kill -9 at every harmful place and at random moments, restart, bitwise the uninterrupted run"
+    PROPERTIES LABELS "integration;restart;long" TIMEOUT 600)
 endif()

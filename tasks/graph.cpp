@@ -1,11 +1,14 @@
 #include "tasks/graph.hpp"
 
 #include <tbb/flow_graph.h>
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
 #include <mutex>
+
+#include "tasks/thread_executor.hpp"
 
 namespace vpmhd::tasks {
 
@@ -48,6 +51,20 @@ void TaskGraph::run(const std::function<void(const Task&)>& body, bool serial, b
     }
     return;
   }
+#ifdef VPMHD_THREAD_SANITIZER
+  std::mutex mutex;
+  run_on_threads(static_cast<int>(tasks_.size()), edges_,
+                 static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)),
+                 [&](int k, int thread) {
+                   const std::int64_t t0 = record ? now_ns() : 0;
+                   body(tasks_[k]);
+                   if (!record) return;
+                   const std::int64_t t1 = now_ns();
+                   std::lock_guard<std::mutex> lock(mutex);
+                   records->push_back({k, thread, t0, t1});
+                 });
+  return;
+#endif
   if (!flow_) {
     flow_ = std::make_unique<Flow>();
     Flow* f = flow_.get();

@@ -1,6 +1,7 @@
 #pragma once
 // A task graph: one node per task, an edge per dependency, run on oneTBB's flow graph or, for
-// debugging, serially in index order. The graph knows nothing of what a step does: the step's
+// debugging, serially in index order (and, in ThreadSanitizer builds, on the plain threads of
+// tasks/thread_executor.hpp). The graph knows nothing of what a step does: the step's
 // recipe (tasks/recipe.hpp) builds it from shapes and passes with the helpers below.
 // Pair tasks that share a cell are chained in a fixed order (a "conflict edge"), so that no two
 // tasks writing the same cell run together: race-free without locks, exactly conservative, and

@@ -76,7 +76,7 @@ TEST_CASE("Brio-Wu 1D with direct MHD against the FV reference", "[validation][m
   CHECK(mfv.max_dbx < 0.125);
 }
 
-TEST_CASE("Orszag-Tang 2D at 64x64 to t=0.5: conservation and point symmetry", "[regression][mhd]") {
+TEST_CASE("Orszag-Tang 2D at 64x64 to t=0.5: conservation and point symmetry", "[regression][mhd][long]") {
   auto run = [](bool powell) {
     auto sim =
         test::quiet_sim("orszag_tang_2d", {"Scene.resolution=64", "TimeIntegration.time_end=0.5", "Snapshots.times=[]",
@@ -133,7 +133,7 @@ TEST_CASE("Orszag-Tang 2D at 64x64 to t=0.5: conservation and point symmetry", "
   }
 }
 
-TEST_CASE("constrained gradients lower the divergence error of direct on Orszag-Tang", "[regression][mhd]") {
+TEST_CASE("constrained gradients lower the divergence error of direct on Orszag-Tang", "[regression][mhd][long]") {
   auto mean_divb = [](const std::string& scheme) {
     auto sim = test::quiet_sim("orszag_tang_2d", {"Scene.resolution=64", "TimeIntegration.time_end=0.5",
                                                   "Snapshots.times=[]", "MHD.scheme=" + scheme});

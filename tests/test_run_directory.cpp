@@ -119,14 +119,13 @@ TEST_CASE("SIGTERM ends a run with a checkpoint and status 143, and the restart 
       " --quiet --threads 1 --set Scene.resolution=2000 --set TimeIntegration.max_steps=300"
       " --set TimeIntegration.time_end=5 --set Snapshots.write_initial=false --set Snapshots.directory=";
   REQUIRE(shell(bin + " run --scene sod_1d" + common + (d.path / "full").string()).first == 0);
-  const auto [rc, out] = shell("timeout --preserve-status -s TERM 0.35 " + bin + " run --scene sod_1d" + common +
-                               (d.path / "cut").string());
+  // SIGTERM once the run has written 20 statistics rows: mid-run, however slow the build (sanitizers).
+  const std::string cut = (d.path / "cut").string();
+  const auto [rc, out] = shell(bin + " run --scene sod_1d" + common + cut + " & pid=$!; until [ \"$(wc -l < " + cut +
+                               "/statistics.csv 2>/dev/null || echo 0)\" -ge 20 ] || ! kill -0 $pid 2>/dev/null; do "
+                               "sleep 0.01; done; kill -TERM $pid; wait $pid");
   INFO(out);
-  if (rc == 0) {
-    WARN("the run finished within 0.35 s; SIGTERM not exercised");
-    return;
-  }
-  CHECK(rc == 143);
+  REQUIRE(rc == 143);
   CHECK_THAT(out, Catch::Contains("SIGTERM") && Catch::Contains("vpmhd restart"));
   REQUIRE(fs::exists(d.path / "cut/restart/latest"));
   const auto [rc2, out2] = shell(bin + " restart " + (d.path / "cut").string() + " --threads 2 --quiet");

@@ -157,7 +157,7 @@ TEST_CASE("field_loop_2d at 128x64: vp keeps more magnetic energy than direct an
   CHECK(vp > 0.9);  // measured 0.925: the smoothing's loss at t=0; advection then loses nothing
 }
 
-TEST_CASE("vp runs: Orszag-Tang 2D to t=1 and 3D to t=0.5 with energy bounded", "[regression][vp]") {
+TEST_CASE("vp runs: Orszag-Tang 2D to t=1 and 3D to t=0.5 with energy bounded", "[regression][vp][long]") {
   auto run = [](const std::string& scene, std::vector<std::string> sets) {
     auto sim = test::quiet_sim(scene, std::move(sets));
     sim->initialise();

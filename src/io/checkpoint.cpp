@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/failpoint.hpp"
 #include "io/checkpoint_archive.hpp"
 #include "io/checkpoint_cells.hpp"
 #include "io/snapshot.hpp"
@@ -181,6 +182,7 @@ void write_checkpoint(const std::string& path, RunState& st, Cells& cells, Check
   h5::ErrorPrintingOff quiet;
   try {
     write_contents(tmp, path, st, cells, c, flat_params);
+    failpoint::reach("checkpoint");
     // The checksum covers what is now on disk, read back as a reader will see it.
     const std::uint64_t sum = c.checksum = checkpoint_checksum(tmp);
     {

@@ -83,7 +83,8 @@ void RunOutput::open_fresh(bool overwrite, const char* scheme) {
 }
 
 // A restart: the logs are cut back to their length at the checkpoint, so that no row is doubled
-// or lost, and the snapshots the interrupted run wrote after it are removed (they are rewritten).
+// or lost, and the snapshots the interrupted run wrote after it, and any temporary a kill left,
+// are removed (the snapshots are rewritten).
 void RunOutput::reopen(const OutputCounters& c) {
   auto cut = [&](const char* name, long long bytes) {
     const std::string path = dir_ + '/' + name;
@@ -106,6 +107,10 @@ void RunOutput::reopen(const OutputCounters& c) {
   snap_count_ = c.snapshots;
   xdmf_grids_ = c.xdmf_grids;
   remove_snapshots_from(dir_, basename_, snap_count_);
+  // A kill during a checkpoint leaves its temporary (never a final name) behind.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(checkpoint_directory(dir_), ec))
+    if (e.path().extension() == ".tmp") fs::remove(e.path(), ec);
 }
 
 void RunOutput::open_log(std::ofstream& f, const char* name, std::ios::openmode mode) {

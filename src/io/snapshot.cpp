@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include "core/failpoint.hpp"
 #include "io/h5.hpp"
 
 #include <cerrno>
@@ -354,6 +355,7 @@ void write_snapshot(const std::string& path, const SnapshotHeader& h, const std:
                     "cannot create group /PartType0");
       for (const Dataset& d : particle_data) write_dataset(g, d, path);
     }
+    failpoint::reach("snapshot");
     {
       Hid g = check(H5Gcreate2(file, "Parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path,
                     "cannot create group /Parameters");

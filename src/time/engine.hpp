@@ -19,6 +19,7 @@
 #include "boundary/image.hpp"
 #include "config/params.hpp"
 #include "geometry/cells.hpp"
+#include "core/failpoint.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output.hpp"
 #include "scenes/scenes.hpp"
@@ -130,6 +131,7 @@ class Engine final : public Simulation {
     const bool record = std::find(dump_steps_.begin(), dump_steps_.end(), st_.steps + 1) != dump_steps_.end();
     tasks::TaskGraph* graph = partial ? partial.get() : graph_.get();
     run_graph(ti_now, graph, record, false);
+    failpoint::reach("step");
     const bool output_time = st_.timeline.advance_to(ti_now);
     TimeBins<Dim>{st_, cells_, global_step_}.assign(ti_now, output_time, false);
     ++st_.steps;
@@ -161,6 +163,7 @@ class Engine final : public Simulation {
       out_ = std::make_unique<io::RunOutput>(prm_, opts_.quiet, Dim, S::name, resume_.get(), opts_.overwrite);
     if (out_ && !resume_ && prm_.get_bool("Snapshots.write_initial")) out_->snapshot(*this, st_.timeline.time());
     signals::Watch watch;
+    failpoint::reach("start");
     try {
       while (step())
         if (ckpt_.due(st_.steps)) {
@@ -191,6 +194,7 @@ class Engine final : public Simulation {
     c.wall_seconds = wall_seconds();
     if (out_) c.output = out_->counters();
     io::write_checkpoint(path, st_, cells_, c, prm_.flat());
+    failpoint::reach("publish");
     ckpt_.written(path, c);
     if (out_) out_->message("# checkpoint " + path + " at step " + std::to_string(st_.steps));
     return path;
