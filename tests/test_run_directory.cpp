@@ -121,9 +121,9 @@ TEST_CASE("SIGTERM ends a run with a checkpoint and status 143, and the restart 
   REQUIRE(shell(bin + " run --scene sod_1d" + common + (d.path / "full").string()).first == 0);
   // SIGTERM once the run has written 20 statistics rows: mid-run, however slow the build (sanitizers).
   const std::string cut = (d.path / "cut").string();
-  const auto [rc, out] = shell(bin + " run --scene sod_1d" + common + cut + " & pid=$!; until [ \"$(wc -l < " + cut +
-                               "/statistics.csv 2>/dev/null || echo 0)\" -ge 20 ] || ! kill -0 $pid 2>/dev/null; do "
-                               "sleep 0.01; done; kill -TERM $pid; wait $pid");
+  const auto [rc, out] = shell("(" + bin + " run --scene sod_1d" + common + cut + " & pid=$!; until [ \"$(wc -l 2>/dev/null < " +
+                               cut + "/statistics.csv || echo 0)\" -ge 20 ] || ! kill -0 $pid 2>/dev/null; do "
+                               "sleep 0.01; done; kill -TERM $pid; wait $pid)");
   INFO(out);
   REQUIRE(rc == 143);
   CHECK_THAT(out, Catch::Contains("SIGTERM") && Catch::Contains("vpmhd restart"));
