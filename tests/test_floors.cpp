@@ -11,8 +11,10 @@
 using namespace vpmhd;
 
 namespace {
+// Without the dual-energy switch, the strong-field blast puts vp's particles on the floor
+// (docs/vp.md): the case that exercises the diagnostics.
 const std::vector<std::string> blast{"Scene.resolution=32", "Scene.B0=30", "MHD.scheme=vp",
-                                     "TimeIntegration.time_end=0.1", "Snapshots.times=[]"};
+                                     "TimeIntegration.time_end=0.1", "Snapshots.times=[]", "Hydro.dual_energy=0"};
 
 long on_floor_in_snapshot(const Simulation& sim, double floor) {
   const auto ds = sim.export_datasets();
@@ -67,9 +69,13 @@ TEST_CASE("statistics.csv carries the floored and fallback counts and a floored 
   std::string header, line, last;
   std::getline(stats, header);
   while (std::getline(stats, line)) last = line;
-  CHECK_THAT(header, Catch::EndsWith("floored,fallbacks_total"));
-  const auto comma = last.rfind(','), before = last.rfind(',', comma - 1);
-  const long floored = std::stol(last.substr(before + 1, comma - before - 1));
+  CHECK_THAT(header, Catch::EndsWith("floored,fallbacks_total,dual_energy"));
+  auto column = [](const std::string& row, int k) {
+    std::size_t at = 0;
+    for (int c = 0; c < k; ++c) at = row.find(',', at) + 1;
+    return row.substr(at, row.find(',', at) - at);
+  };
+  const long floored = std::stol(column(last, 16));  // step,...,active_per_bin,floored
   CHECK(floored > 0);
   CHECK_THAT(err, Catch::Contains("warning: " + std::to_string(floored) + " of 1536 particles"));
 }

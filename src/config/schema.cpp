@@ -54,6 +54,9 @@ std::vector<ParamSpec> build() {
       flag("Hydro.riemann_first_order_retry", "true",
            "retry a failed Riemann solve with first-order (unreconstructed) states"),
       real("Hydro.u_floor", "1e-12", 0, 1e10, "floor on the specific internal energy"),
+      real("Hydro.dual_energy", "1e-3", 0, 1,
+           "dual energy: where u from the total energy is below this fraction of the kinetic plus magnetic "
+           "energy, u comes from the entropy P/rho^gamma (0: never)"),
       text("Hydro.floor_policy", "warn", "particles on Hydro.u_floor: warn at the end of the run, or stop at once",
            {"warn", "stop"}),
 

@@ -62,13 +62,15 @@ struct Particles {
   std::vector<double> ch;                   // cleaning speed c_h,i
   std::vector<double> rate;                 // n x n_cons, d(cons)/dt at the last evaluation (Eq. 25-26)
   std::vector<double> dt_want;              // the CFL step the last evaluation asked for
+  std::vector<double> entropy;              // P / rho^gamma of the last trusted thermal energy (dual energy)
   std::vector<std::uint64_t> id;
   std::vector<int> bin;                        // time bin on the integer timeline
   std::vector<std::int64_t> ti_begin, ti_end;  // current step on the integer timeline
   std::vector<std::int64_t> ti_drift;          // the tick its position refers to
   std::vector<int> min_ngb_bin;                // smallest bin among neighbours (time-step limiter)
   std::vector<std::uint8_t> flags;             // bit 0: ill-conditioned E; bit 1: h hit its cap;
-                                               // bit 2: active now; bit 3: first half kick pending
+                                               // bit 2: active now; bit 3: first half kick pending;
+                                               // bit 4: thermal energy from the entropy at the last kick
   bool active(std::size_t i) const { return flags[i] & 4; }
 
   // The field registry: f(array, info) for every per-particle array, in a fixed order.
@@ -103,6 +105,7 @@ struct Particles {
     f(gradpsi, FieldInfo{"gradpsi", 3, S, ""});
     f(ch, FieldInfo{"ch", 1, S | H, ""});
     f(dt_want, FieldInfo{"dt_want", 1, S, ""});
+    f(entropy, FieldInfo{"entropy", 1, S | H, ""});
     f(id, FieldInfo{"id", 1, S | H, "ParticleIDs"});
     f(bin, FieldInfo{"bin", 1, S | H, "TimeBin"});
     f(ti_begin, FieldInfo{"ti_begin", 1, S | H, ""});

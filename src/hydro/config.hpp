@@ -16,6 +16,7 @@ struct PhysicsConfig {
   bool pairwise_limiter = true;
   bool first_order_retry = true;
   double u_floor = 1e-12;
+  double dual_energy = 0;  // Hydro.dual_energy: the thermal fraction below which u comes from the entropy
   double cfl = 0.3;
   // MHD (Eq. 3, 14-17)
   bool powell = true;

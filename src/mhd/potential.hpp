@@ -10,6 +10,7 @@
 #include <cmath>
 #include <vector>
 
+#include "hydro/dual_energy.hpp"
 #include "mhd/direct/scheme.hpp"
 #include "tasks/task_types.hpp"
 
@@ -114,7 +115,9 @@ struct SmoothedPotential : FieldFaces {
       b2 += b * b;
     }
     const double m = w[W_RHO] * p.volume[i];
-    const double u = std::max(a[AUX_EK] - 0.5 * p.volume[i] * b2 / m, cfg.u_floor);
+    const double v2 = w[W_VX] * w[W_VX] + w[W_VY] * w[W_VY] + w[W_VZ] * w[W_VZ];
+    const double em = 0.5 * p.volume[i] * b2 / m;
+    const double u = thermal_energy(a[AUX_EK] - em, 0.5 * v2 + em, p.entropy[i], w[W_RHO], cfg);
     w[W_P] = (cfg.gamma - 1.0) * w[W_RHO] * u;
   }
 

@@ -61,6 +61,7 @@ EndOfStep collect_end_of_step(const Particles& p, const PhysicsConfig& cfg, long
     t.e_mag += em;
     // On the floor as a snapshot would show it: the thermal energy left by the conserved state.
     if ((c[C_ENERGY] - ek - em) / c[C_MASS] <= cfg.u_floor) ++t.floored;
+    if (p.flags[i] & 16) ++t.dual_energy;
     const double dm = S::template divb_measure<Dim>(p, cfg, i);
     t.divb_max = std::max(t.divb_max, dm);
     divsum += dm;

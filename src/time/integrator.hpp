@@ -10,6 +10,7 @@
 
 #include "core/particles.hpp"
 #include "hydro/config.hpp"
+#include "hydro/dual_energy.hpp"
 
 namespace vpmhd {
 
@@ -66,7 +67,8 @@ struct Integrator {
       v2 += w[W_VX + d] * w[W_VX + d];
     }
     const double emag = S::template predict_field<Dim>(p, cfg, i, up, V, w);
-    const double eint = std::max((up[C_ENERGY] - 0.5 * m * v2 - emag) / m, cfg.u_floor);
+    const double eint =
+        thermal_energy((up[C_ENERGY] - 0.5 * m * v2 - emag) / m, 0.5 * v2 + emag / m, p.entropy[i], w[W_RHO], cfg);
     w[W_P] = (cfg.gamma - 1.0) * w[W_RHO] * eint;
   }
 
@@ -92,6 +94,25 @@ struct Integrator {
     }
     for (int d = 0; d < 3; ++d) p.v[d][i] = u[C_MOMX + d] / u[C_MASS];
     p.flags[i] |= 8;
+    if (!initial) dual_energy(i);
+  }
+
+  // After a kick: the entropy follows a trusted thermal energy; an untrusted one is replaced by
+  // the entropy's, and the total energy with it, so that the state stays one state.
+  void dual_energy(std::size_t i) {
+    double* u = &p.cons[i * p.n_cons];
+    const double m = u[C_MASS], rho = m / p.volume[i];
+    double ek = 0;
+    for (int d = 0; d < 3; ++d) ek += 0.5 * u[C_MOMX + d] * u[C_MOMX + d] / m;
+    const double em = S::template magnetic_energy<Dim>(p, cfg, i);
+    const double uE = (u[C_ENERGY] - ek - em) / m;
+    if (!use_entropy(uE, (ek + em) / m, cfg)) {
+      if (uE > 0) p.entropy[i] = entropy_of(uE, rho, cfg);
+      p.flags[i] &= static_cast<std::uint8_t>(~16u);
+      return;
+    }
+    u[C_ENERGY] = m * std::max(thermal_of_entropy(p.entropy[i], rho, cfg), cfg.u_floor) + ek + em;
+    p.flags[i] |= 16;
   }
 };
 

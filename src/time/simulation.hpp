@@ -28,6 +28,7 @@ struct Totals {
   double divb_max = 0, divb_mean = 0;  // of h |div B| / |B|
   long floored = 0;                    // particles whose thermal energy sits on Hydro.u_floor
   long fallbacks = 0;                  // HLLC/HLLD -> HLL fallbacks of the run so far
+  long dual_energy = 0;                // particles whose thermal energy came from the entropy at their last kick
   double e_total() const { return e_kin + e_therm + e_mag; }
 };
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hydro/config.hpp"
+#include "hydro/dual_energy.hpp"
 #include "kernels/kernels.hpp"
 #include "scenes/scenes.hpp"
 #include "time/run_state.hpp"
@@ -78,6 +79,7 @@ void reset_initial_energy(Particles& p, const PhysicsConfig& cfg, StartupFields&
     S::template reset_field<Dim>(p, su.B[k], i);
     const double em = S::template magnetic_energy<Dim>(p, cfg, i);
     c[C_ENERGY] = c[C_MASS] * (su.u[k] + 0.5 * v2) + em;
+    p.entropy[i] = entropy_of(su.u[k], c[C_MASS] / p.volume[i], cfg);
   }
   su = StartupFields{};
 }
