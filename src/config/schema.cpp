@@ -32,13 +32,14 @@ std::vector<ParamSpec> build() {
       // Scene
       text("Scene.name", "\"\"", "built-in scene to run, or ic_file to read initial conditions",
            {"sod_1d", "gresho_2d", "brio_wu", "brio_wu_1d", "orszag_tang_2d", "orszag_tang_3d", "field_loop_2d",
-            "sedov_2d", "mhd_blast_2d", "mri_2d", "uniform", "ic_file"}),
+            "sedov_2d", "mhd_blast_2d", "mri_2d", "mri_2d_netflux", "uniform", "ic_file"}),
       integer("Scene.resolution", "64", 2, 1e5,
               "particles per unit length along x in the densest initial state (or of the uniform lattice)"),
       text("Scene.ic_file", "\"\"", "path of an HDF5 IC file, used when Scene.name is ic_file"),
       real("Scene.B0", "1.0", 0, 1e6, "magnetic field strength of the scene (its meaning is scene-specific)"),
       reals("Scene.velocity", "[]", -1e30, 1e30,
-            "uniform: a bulk velocity; when given, the box moves rigidly (only positions are perturbed)"),
+            "uniform: a bulk velocity; when given, the box moves rigidly (only positions are perturbed); "
+            "mri_2d*: added to the shear flow (a uniform epicycle)"),
       integer("Scene.slab_layers", "0", 0, 1e5,
               "orszag_tang_3d: 0 for the unit cube, else a periodic slab this many lattice layers thick"),
       real("Scene.eps_p", "0.2", 0, 1, "perturbation amplitude of the scene (its meaning is scene-specific)"),
@@ -67,6 +68,12 @@ std::vector<ParamSpec> build() {
       real("MHD.cg_tolerance", "1e-3", 0, 1, "constrained-gradient convergence tolerance"),
       flag("MHD.vp_smoothing", "true", "smooth B_d = curl A by the kernel convolution of Eq. 19-20 (vp, ep)"),
       reals("MHD.B0", "[]", -inf, inf, "mean field kept apart from A' for vp in periodic boxes; [] = scene default"),
+
+      // ShearingBox
+      text("ShearingBox.gauge", "periodic",
+           "vector potential in the shearing box: periodic (the shear's gradient part gauged away, "
+           "docs/shearing_box.md) or paper (the paper's Sec. 4.4: A1, A3 change sign across x)",
+           {"periodic", "paper"}),
 
       // Kernel
       text("Kernel.type", "cubic_spline", "smoothing kernel", {"cubic_spline", "wendland_c2", "wendland_c4"}),

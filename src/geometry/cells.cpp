@@ -147,10 +147,11 @@ void build_pairs(Cells& cs, const Box& box) {
       std::array<int, 3> nb{};
       Image img;
       for (int d = 0; d < 3; ++d) nb[d] = periodic_image(ijk[d] + offsets[k][d], cs.n[d], box.L[d], img.dx[d]);
+      shear_image(box.shear, img);
       const int cj = cs.top_index(nb);
       cs.pairs.push_back({c, cj, img, static_cast<int>(k)});
       cs.neighbours[c].push_back({cj, img});
-      Image back;
+      Image back = img;
       for (int d = 0; d < 3; ++d) back.dx[d] = -img.dx[d], back.dv[d] = -img.dv[d], back.dA[d] = -img.dA[d];
       cs.neighbours[cj].push_back({c, back});
     }

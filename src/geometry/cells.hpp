@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "boundary/image.hpp"
+#include "boundary/shearing_box.hpp"
 #include "core/particles.hpp"
 
 namespace vpmhd {
@@ -15,6 +16,7 @@ namespace vpmhd {
 struct Box {
   std::array<double, 3> L{1, 1, 1};
   int dim = 3;
+  ShearingBox shear;  // off unless the scene is a shearing box
 };
 
 struct Cell {

@@ -1,4 +1,5 @@
 #pragma once
+#include "boundary/shearing_box.hpp"
 #include "kernels/kernels.hpp"
 
 namespace vpmhd {
@@ -26,6 +27,7 @@ struct PhysicsConfig {
   double cg_tolerance = 1e-3;
   bool vp_smoothing = true;
   double B0[3] = {0, 0, 0};  // mean field kept apart from the periodic potential (vp/ep)
+  ShearingBox shear;         // the scene's shearing box, off elsewhere
 };
 
 }  // namespace vpmhd

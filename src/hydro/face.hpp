@@ -100,12 +100,10 @@ inline void face_area(const Particles& p, const Kernel<Dim>& K, int i, int j, co
     for (int b = 0; b < Dim; ++b) A[a] += (wi * Ti[3 * a + b] + wj * Tj[3 * a + b]) * dx[b];
 }
 
-// Reconstructed primitives of particle k at displacement s (from k to the face).
+// Reconstructed primitives q + g s of a particle at displacement s (from it to the face).
 template <int Dim>
-inline void reconstruct(const Particles& p, int k, const double* s, double* w) {
-  const int np = p.n_prim, ng = p.n_grad;
-  const double* q = &p.prim[k * np];
-  const double* g = &p.grad[k * ng * 3];
+inline void reconstruct(const Particles& p, const double* q, const double* g, const double* s, double* w) {
+  const int np = p.n_prim;
   for (int f = 0; f < np; ++f) {
     double v = q[f];
     for (int d = 0; d < Dim; ++d) v += g[3 * f + d] * s[d];
@@ -115,13 +113,13 @@ inline void reconstruct(const Particles& p, int k, const double* s, double* w) {
 
 template <int Dim, class S>
 inline bool face_flux(const Particles& p, const PhysicsConfig& cfg, int i, int j, const double* dx, double r,
-                      const double* A, double amag, FaceFlux& out, FaceCounters* counters) {
+                      const double* A, double amag, const double* qj, const double* gj, FaceFlux& out,
+                      FaceCounters* counters) {
   const int np = p.n_prim;
   double n[3] = {0, 0, 0}, t1[3], t2[3];
   for (int d = 0; d < Dim; ++d) n[d] = A[d] / amag;
   face_basis<Dim>(n, t1, t2);
   const double* qi = &p.prim[i * np];
-  const double* qj = &p.prim[j * np];
   double wL[N_PRIM_MAX], wR[N_PRIM_MAX];
   {
     double si[3] = {0, 0, 0}, sj[3] = {0, 0, 0};
@@ -129,8 +127,8 @@ inline bool face_flux(const Particles& p, const PhysicsConfig& cfg, int i, int j
       si[d] = 0.5 * dx[d];
       sj[d] = -0.5 * dx[d];
     }
-    reconstruct<Dim>(p, i, si, wL);
-    reconstruct<Dim>(p, j, sj, wR);
+    reconstruct<Dim>(p, qi, &p.grad[i * p.n_grad * 3], si, wL);
+    reconstruct<Dim>(p, qj, gj, sj, wR);
   }
   if (cfg.pairwise_limiter) {
     for (int f = 0; f < np; ++f) {

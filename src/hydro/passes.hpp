@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/particles.hpp"
+#include "boundary/shearing_box.hpp"
 #include "geometry/cells.hpp"
 #include "geometry/linalg.hpp"
 #include "geometry/pairs.hpp"
@@ -168,11 +169,27 @@ struct Passes {
     });
   }
   void gradient_pair(const CellPair& pr) {
+    if (pr.image.transforms) return gradient_pair_seen(pr);
     pairs().template pair_task<Dim>(
         pr, ActiveMask{p},
         [&](int i, int j, const double* dx, double r2, bool ui, bool uj) { gradient_ij(i, j, dx, r2, ui, uj); });
   }
+  // Across an image that transforms (the shearing box), each side sees the other's state through it.
+  void gradient_pair_seen(const CellPair& pr) {
+    pairs().template pair_task<Dim>(pr, ActiveMask{p},
+                                    [&](int i, int j, const double* dx, double r2, bool ui, bool uj) {
+                                      const SeenNeighbour sj(p, j, pr.image, 1.0), si(p, i, pr.image, -1.0);
+                                      gradient_seen(i, j, dx, r2, ui, uj, sj.q, sj.e, si.q, si.e);
+                                    });
+  }
   inline void gradient_ij(int i, int j, const double* dx, double r2, bool ai, bool aj) {
+    const int np = p.n_prim, ne = p.n_extra;
+    gradient_seen(i, j, dx, r2, ai, aj, &p.prim[j * np], p.extra.data() + j * ne, &p.prim[i * np],
+                  p.extra.data() + i * ne);
+  }
+  // qj, ej: j's primitives and potentials as i sees them; qi, ei: i's as j sees them.
+  inline void gradient_seen(int i, int j, const double* dx, double r2, bool ai, bool aj, const double* qj,
+                            const double* ej, const double* qi, const double* ei) {
     const double hi = p.h[i], hj = p.h[j];
     const double r = std::sqrt(r2);
     // Extrema and reach over every particle sharing a face, for the slope limiter.
@@ -181,38 +198,36 @@ struct Passes {
     if (ai) {
       p.rmax[i] = std::max(p.rmax[i], r);
       for (int f = 0; f < np; ++f) {
-        const double qj = p.prim[j * np + f];
-        p.gmin[i * np + f] = std::min(p.gmin[i * np + f], qj);
-        p.gmax[i * np + f] = std::max(p.gmax[i * np + f], qj);
+        p.gmin[i * np + f] = std::min(p.gmin[i * np + f], qj[f]);
+        p.gmax[i * np + f] = std::max(p.gmax[i * np + f], qj[f]);
       }
     }
     if (aj) {
       p.rmax[j] = std::max(p.rmax[j], r);
       for (int f = 0; f < np; ++f) {
-        const double qi = p.prim[i * np + f];
-        p.gmin[j * np + f] = std::min(p.gmin[j * np + f], qi);
-        p.gmax[j * np + f] = std::max(p.gmax[j * np + f], qi);
+        p.gmin[j * np + f] = std::min(p.gmin[j * np + f], qi[f]);
+        p.gmax[j * np + f] = std::max(p.gmax[j * np + f], qi[f]);
       }
     }
     if (ai && r < hi) {
       const double psi = K.W(r, hi) / p.omega[i];  // psi_j(x_i)
-      accumulate_moment(i, dx, psi, j, 1.0);
+      accumulate_moment(i, dx, psi, qj, ej, 1.0);
     }
     if (aj && r < hj) {
       const double psi = K.W(r, hj) / p.omega[j];  // psi_i(x_j)
-      accumulate_moment(j, dx, psi, i, -1.0);
+      accumulate_moment(j, dx, psi, qi, ei, -1.0);
     }
   }
   // E_i += dx dx psi and the raw moments sum (q_j - q_i) dx psi; the T of Eq. 9 is applied in
   // the gradient ghost, once, since it does not depend on j.
-  inline void accumulate_moment(int i, const double* dx, double psi, int j, double sign) {
+  inline void accumulate_moment(int i, const double* dx, double psi, const double* qj, const double* ej, double sign) {
     double* E = &p.T[i * 9];
     for (int r = 0; r < Dim; ++r)
       for (int s = 0; s < Dim; ++s) E[3 * r + s] += dx[r] * dx[s] * psi;
-    const int ng = p.n_grad;
+    const int ng = p.n_grad, np = p.n_prim;
     double* g = &p.grad[i * ng * 3];
     for (int f = 0; f < ng; ++f) {
-      const double dq = (gval(j, f) - gval(i, f)) * psi * sign;
+      const double dq = ((f < np ? qj[f] : ej[f - np]) - gval(i, f)) * psi * sign;
       for (int d = 0; d < Dim; ++d) g[3 * f + d] += dq * dx[d];
     }
   }
@@ -263,11 +278,24 @@ struct Passes {
     });
   }
   void flux_pair(const CellPair& pr) {
+    if (pr.image.transforms) return flux_pair_seen(pr);
     pairs().template pair_task<Dim>(
         pr, ActiveMask{p},
         [&](int i, int j, const double* dx, double r2, bool ui, bool uj) { flux_ij(i, j, dx, r2, ui, uj); });
   }
-  inline void flux_ij(int i, int j, const double* dx, double r2, bool ai, bool aj) {
+  void flux_pair_seen(const CellPair& pr) {
+    pairs().template pair_task<Dim>(pr, ActiveMask{p},
+                                    [&](int i, int j, const double* dx, double r2, bool ui, bool uj) {
+                                      const SeenNeighbour sj(p, j, pr.image, 1.0);
+                                      flux_ij<true>(i, j, dx, r2, ui, uj, sj.q, sj.g, &pr.image);
+                                    });
+  }
+  // The face is solved in i's frame, with j as i sees it (qj, gj); across a transforming image j
+  // receives the exchange re-expressed in its own frame, which moves by -dv relative to i's: the
+  // shearing box's boundary stresses do work there, so the energy exchange is not antisymmetric.
+  template <bool Seen = false>
+  inline void flux_ij(int i, int j, const double* dx, double r2, bool ai, bool aj, const double* qj = nullptr,
+                      const double* gj = nullptr, const Image* img = nullptr) {
     const double r = std::sqrt(r2);
     double Aij[3];
     face_area<Dim>(p, K, i, j, dx, r, Aij);
@@ -276,7 +304,11 @@ struct Passes {
     if (!(amag2 > 0)) return;
     const double amag = std::sqrt(amag2);
     FaceFlux ff;
-    const bool ok = face_flux<Dim, S>(p, cfg, i, j, dx, r, Aij, amag, ff, counters);
+    if constexpr (!Seen) {
+      qj = &p.prim[j * p.n_prim];
+      gj = &p.grad[j * p.n_grad * 3];
+    }
+    const bool ok = face_flux<Dim, S>(p, cfg, i, j, dx, r, Aij, amag, qj, gj, ff, counters);
     if (!ok)
       throw std::runtime_error("Riemann solver failed at the face between particles " + std::to_string(p.id[i]) +
                                " and " + std::to_string(p.id[j]) + " even with first-order states");
@@ -285,19 +317,32 @@ struct Passes {
     // inactive particle banks its share until its own kick, so mixed bins stay conservative.
     const double dt_pair = static_cast<double>(ti_now - std::max(p.ti_begin[i], p.ti_begin[j])) * tick;
     const int nc = p.n_cons;
+    const double* Fj = ff.F;
+    double Fseen[N_CONS_MAX];
+    if constexpr (Seen) {
+      std::copy(ff.F, ff.F + nc, Fseen);
+      const double back[3] = {-img->dv[0], -img->dv[1], -img->dv[2]};
+      boost_conserved(Fseen, back);
+      if (nc > C_VBZ)
+        for (int d = 0; d < 3; ++d) Fseen[C_VBX + d] -= ff.Bn * back[d];
+      Fj = Fseen;
+    }
     double* di = ai ? &p.dcons[i * nc] : &p.pending[i * nc];
     double* dj = aj ? &p.dcons[j * nc] : &p.pending[j * nc];
     for (int k = 0; k < nc; ++k) {
       const double F = ff.F[k] * amag * dt_pair;
       di[k] -= F;
-      dj[k] += F;
+      if constexpr (Seen)
+        dj[k] += Fj[k] * amag * dt_pair;
+      else
+        dj[k] += F;
     }
     // The rate at this evaluation, for the predicted states and drift velocities of the step
     // each active side starts now.
     if (ai)
       for (int k = 0; k < nc; ++k) p.rate[i * nc + k] -= ff.F[k] * amag;
     if (aj)
-      for (int k = 0; k < nc; ++k) p.rate[j * nc + k] += ff.F[k] * amag;
+      for (int k = 0; k < nc; ++k) p.rate[j * nc + k] += Fj[k] * amag;
     // Inactive particles keep the largest signal speed seen since their step began: a shock
     // arriving wakes them (Saitoh & Makino 2009).
     p.vsig[i] = std::max(p.vsig[i], ff.vsig);

@@ -9,6 +9,7 @@
 #include "config/params.hpp"
 #include "io/ic_check.hpp"
 #include "io/snapshot.hpp"
+#include "scenes/mri.hpp"
 
 namespace vpmhd {
 
@@ -365,6 +366,28 @@ const std::vector<SceneInfo>& scene_list() {
         {"TimeIntegration.global_step", "false"},
         {"Snapshots.times", "[0.1, 0.2]"},
         {"Snapshots.directory", "\"output/mhd_blast_2d\""}}},
+      {"mri_2d",
+       2,
+       "MRI in the axisymmetric shearing box, the paper's Sec. 4.4: B = B0 sin(2 pi x) vertical, to t=20",
+       {{"Scene.resolution", "128"},
+        {"Scene.B0", "0.03852527775384374"},
+        {"Scene.perturbation", "0.005"},
+        {"Hydro.gamma", "1.6666666666666667"},
+        {"MHD.scheme", "vp"},
+        {"TimeIntegration.time_end", "20.0"},
+        {"Snapshots.times", "[10.0, 16.0, 18.0, 20.0]"},
+        {"Snapshots.directory", "\"output/mri_2d\""}}},
+      {"mri_2d_netflux",
+       2,
+       "MRI in the shearing box with a uniform vertical field B0: the m = 4 mode grows at 0.75 Omega",
+       {{"Scene.resolution", "64"},
+        {"Scene.B0", "0.03852527775384374"},
+        {"Scene.perturbation", "0.005"},
+        {"Hydro.gamma", "1.6666666666666667"},
+        {"MHD.scheme", "vp"},
+        {"TimeIntegration.time_end", "10.0"},
+        {"Snapshots.times", "[2.0, 4.0, 6.0, 8.0, 10.0]"},
+        {"Snapshots.directory", "\"output/mri_2d_netflux\""}}},
       {"uniform",
        0,
        "perturbed uniform periodic box (conservation and determinism checks)",
@@ -400,6 +423,7 @@ InitialConditions make_scene(const config::Params& prm) {
   if (name == "sedov_2d") return sedov_2d(prm);
   if (name == "mhd_blast_2d") return mhd_blast_2d(prm);
   if (name == "orszag_tang_3d") return orszag_tang_3d(prm);
+  if (name == "mri_2d" || name == "mri_2d_netflux") return mri_2d(prm, name == "mri_2d_netflux");
   if (name == "ic_file") return from_file(prm);
   scene_info(name);  // throws naming the allowed scenes
   throw config::ParamError("Scene.name=" + name + ": scene is listed but has no generator yet");

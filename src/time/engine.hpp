@@ -269,6 +269,8 @@ class Engine final : public Simulation {
     Integrator<Dim, S> I{p, cfg_};
     const std::int64_t now = st_.timeline.tick();
     for (std::size_t i = 0; i < p.n; ++i) I.drift(i, now, st_.timeline.tick_size());
+    if (cfg_.shear.on)
+      for (std::size_t i = 0; i < p.n; ++i) shear_wrap(cfg_.shear, p, i);
     for (int d = 0; d < Dim; ++d)
       for (std::size_t i = 0; i < p.n; ++i) wrap_position(p.x[d][i], st_.box.L[d]);
     cells_ = build_cells(p, st_.box, 1.3 * hmax, task_size_, split_size_);

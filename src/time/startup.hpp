@@ -38,7 +38,7 @@ StartupFields load_initial_conditions(RunState& st, PhysicsConfig& cfg, const In
   for (std::size_t i = 0; i < n; ++i) {
     for (int d = 0; d < 3; ++d) {
       p.x[d][i] = d < Dim ? ic.x[i][d] : 0.0;
-      p.v[d][i] = d < Dim || S::has_B ? ic.v[i][d] : 0.0;
+      p.v[d][i] = d < Dim || S::has_B || ic.box.shear.on ? ic.v[i][d] : 0.0;  // the shear is azimuthal
     }
     const double m = ic.m[i], rho = ic.rho[i];
     const double V = m / rho;
@@ -60,6 +60,7 @@ StartupFields load_initial_conditions(RunState& st, PhysicsConfig& cfg, const In
     S::template load<Dim>(p, cfg, ic, i, V);
   }
   for (int d = 0; d < 3; ++d) cfg.B0[d] = st.B0[d] = ic.B0[d];
+  cfg.shear = ic.box.shear;
   return su;
 }
 

@@ -33,6 +33,7 @@ struct TaskRunner {
           S::template end_flux<Dim>(p, cfg, i, P.dt_own(i), &p.dcons[i * p.n_cons]);
           S::template end_flux<Dim>(p, cfg, i, 1.0, &p.rate[i * p.n_cons]);
         });
+        if (cfg.shear.on) shear_sources(P, t.ci);
         break;
       case Shape::kick: {
         Integrator<Dim, S> I{p, cfg};
@@ -45,6 +46,14 @@ struct TaskRunner {
   }
 
  private:
+  // The shearing box's Coriolis and tidal terms enter the exchange and the rate as the fluxes do.
+  void shear_sources(Passes<Dim, S>& P, int c) {
+    P.for_particles(c, [&](int i) {
+      shear_source(cfg.shear, p, i, P.dt_own(i), &p.dcons[i * p.n_cons]);
+      shear_source(cfg.shear, p, i, 1.0, &p.rate[i * p.n_cons]);
+    });
+  }
+
   void self(Passes<Dim, S>& P, const tasks::Pass& pass, int c) {
     switch (pass.id) {
       case tasks::pass::density.id: P.density_self(c); break;

@@ -2,9 +2,12 @@
 // MHD.scheme: vp — the paper's method (Sec. 2.1, 3.2): the periodic part A' of the vector
 // potential per particle, B_d = B0 + curl A' from the Eq. 9 gradients, B the kernel-smoothed B_d
 // (Eq. 19-20). In 3D A' drifts with Eq. 24 (Eq. 21's smoothed B in v x B, plus (v.grad)A'); in
-// 2D only A_z exists and is carried unchanged (Eq. 22); in 1D A_y and A_z are carried unchanged
-// for the same reason (no gradients across the line). Powell and Dedner act on the face flux
-// as in the paper (Sec. 3.1); B itself is always rebuilt from A.
+// 2D all three components are kept (2.5D): the in-plane A_x, A_y drift with Eq. 24 and carry
+// B_z, while the total A_z is carried unchanged (Eq. 22: with no gradient along z, Eq. 24's z
+// component is exactly DA_z/Dt = 0); in 1D A_y and A_z are carried unchanged for the same reason
+// (no gradients across the line). In a shearing box with the periodic gauge (docs/shearing_box.md)
+// the in-plane drift sees v_z relative to the shear and gains q Omega A'_z along x. Powell and
+// Dedner act on the face flux as in the paper (Sec. 3.1); B itself is always rebuilt from A.
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -17,7 +20,7 @@ struct VP : SmoothedPotential<VP> {
   static constexpr const char* name = "vp";
   template <int Dim>
   static constexpr int n_extra() {
-    return Dim == 1 ? 2 : Dim == 2 ? 1 : 3;
+    return Dim == 1 ? 2 : 3;
   }
 
   template <int Dim>
@@ -26,10 +29,6 @@ struct VP : SmoothedPotential<VP> {
     if constexpr (Dim == 1) {
       e[0] = ic.A[i][1];
       e[1] = ic.A[i][2];
-    } else if constexpr (Dim == 2) {
-      if (ic.A[i][0] != 0 || ic.A[i][1] != 0)
-        throw std::runtime_error("MHD.scheme=vp in 2D carries A_z only; the scene's A has in-plane components");
-      e[0] = ic.A[i][2];
     } else {
       for (int d = 0; d < 3; ++d) e[d] = ic.A[i][d];
     }
@@ -47,9 +46,9 @@ struct VP : SmoothedPotential<VP> {
       b[1] = -dA(p, i, 1, 0);
       b[2] = dA(p, i, 0, 0);
     } else if constexpr (Dim == 2) {
-      b[0] = dA(p, i, 0, 1);
-      b[1] = -dA(p, i, 0, 0);
-      b[2] = 0;
+      b[0] = dA(p, i, 2, 1);
+      b[1] = -dA(p, i, 2, 0);
+      b[2] = dA(p, i, 1, 0) - dA(p, i, 0, 1);
     } else {
       b[0] = dA(p, i, 2, 1) - dA(p, i, 1, 2);
       b[1] = dA(p, i, 0, 2) - dA(p, i, 2, 0);
@@ -57,8 +56,9 @@ struct VP : SmoothedPotential<VP> {
     }
   }
 
-  // Eq. 24 in 3D: A' += dt (v x B + (v.grad) A'), with last step's smoothed B and gradients.
-  // In 1D and 2D the total potential is carried unchanged (Eq. 22), so its periodic part only
+  // Eq. 24 in 3D and for the in-plane components in 2D: A' += dt (v x B + (v.grad) A'), with
+  // last step's smoothed B and gradients. The components without a gradient along them (all in
+  // 1D, A_z in 2D) carry the total potential unchanged (Eq. 22), so their periodic part only
   // moves against the mean field's linear potential: dA'/dt = v x B0 (exactly the displacement).
   template <int Dim>
   static void drift(Particles& p, const PhysicsConfig& cfg, std::size_t i, double dt) {
@@ -67,7 +67,8 @@ struct VP : SmoothedPotential<VP> {
       p.extra[i * p.n_extra] += dt * (p.v[2][i] * B0[0] - p.v[0][i] * B0[2]);
       p.extra[i * p.n_extra + 1] += dt * (p.v[0][i] * B0[1] - p.v[1][i] * B0[0]);
     } else if constexpr (Dim == 2) {
-      p.extra[i * p.n_extra] += dt * (p.v[0][i] * B0[1] - p.v[1][i] * B0[0]);
+      drift_in_plane(p, cfg, i, dt);
+      p.extra[i * p.n_extra + 2] += dt * (p.v[0][i] * B0[1] - p.v[1][i] * B0[0]);
     }
     if constexpr (Dim == 3) {
       if (dt == 0) return;
@@ -83,6 +84,23 @@ struct VP : SmoothedPotential<VP> {
     }
   }
 
+  // Eq. 24's x and y components in 2D (no z derivatives). The periodic shearing-box gauge
+  // removes the gradient part of the shear's v x B: v_z is taken relative to -q Omega x and
+  // A'_x gains q Omega A'_z (docs/shearing_box.md); the paper's gauge uses the full v_z.
+  static void drift_in_plane(Particles& p, const PhysicsConfig& cfg, std::size_t i, double dt) {
+    if (dt == 0) return;
+    double* A = &p.extra[i * p.n_extra];
+    const double* B = &p.prim[i * p.n_prim + W_BX];
+    const bool periodic = cfg.shear.on && cfg.shear.gauge == ShearGauge::periodic;
+    const double S = cfg.shear.shear_rate();
+    const double vx = p.v[0][i], vy = p.v[1][i];
+    const double vz = periodic ? p.v[2][i] + S * cfg.shear.x_of(p.x[0][i]) : p.v[2][i];
+    const double vxb[2] = {vy * B[2] - vz * B[1], vz * B[0] - vx * B[2]};
+    const double gauge_x = periodic ? S * A[2] : 0.0;
+    for (int k = 0; k < 2; ++k) A[k] += dt * (vxb[k] + vx * dA(p, i, k, 0) + vy * dA(p, i, k, 1));
+    A[0] += dt * gauge_x;
+  }
+
   template <int Dim>
   static void export_extra(const Particles& p, const PhysicsConfig& cfg, std::vector<io::Dataset>& out) {
     io::Dataset A{"VectorPotential", p.n, 3, std::vector<double>(3 * p.n, 0.0), {}};
@@ -96,7 +114,9 @@ struct VP : SmoothedPotential<VP> {
         a[1] = e[0] + cfg.B0[2] * x;
         a[2] = e[1] - cfg.B0[1] * x;
       } else if constexpr (Dim == 2) {
-        a[2] = e[0] + cfg.B0[0] * y - cfg.B0[1] * x;
+        a[0] = e[0];
+        a[1] = e[1];
+        a[2] = e[2] + cfg.B0[0] * y - cfg.B0[1] * x;
       } else {
         a[0] = e[0] + 0.5 * (cfg.B0[1] * z - cfg.B0[2] * y);
         a[1] = e[1] + 0.5 * (cfg.B0[2] * x - cfg.B0[0] * z);

@@ -1,0 +1,70 @@
+// The magnetorotational instability in the axisymmetric shearing box of the paper's Sec. 4.4
+// (after Hopkins & Raives 2016, Sec. 4.4): the paper's x-z plane is the code's x-y, its azimuth
+// y the code's z. rho = P = 1, v = (dv, -q Omega x, dv) in the paper's axes with |dv| <=
+// Scene.perturbation from the seeded generator, gamma 5/3, Omega = 1, q = 3/2, the box
+// [-0.5, 0.5]^2 (shifted here to [0, 1)^2, x measured from its centre).
+//  - mri_2d: B = (0, 0, B0 sin 2 pi x) in the paper's axes, i.e. B_y = B0 sin(2 pi x) here, with
+//    the potential A_z = B0 cos(2 pi x) / (2 pi) (the paper's A2 = -B0 cos(2 pi x)/(2 pi) in its
+//    left-handed relabelling);
+//  - mri_2d_netflux: a uniform vertical field B0, kept apart as the mean field for vp.
+// B0 = sqrt(15) / (8 pi m), m = 4, makes the m = 4 vertical mode the fastest growing one of ideal
+// MRI, at q Omega / 2.
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "config/params.hpp"
+#include "scenes/mri.hpp"
+
+namespace vpmhd {
+
+namespace {
+
+ShearingBox shearing_box_from(const config::Params& prm) {
+  const long dim = prm.get_int("Scene.dimension");
+  if (dim != 0 && dim != 2)
+    throw config::ParamError("Scene.dimension=" + std::to_string(dim) + ": the shearing box scenes are 2D");
+  if (prm.get_string("MHD.scheme") == "ep")
+    throw config::ParamError("MHD.scheme=ep: the Euler potentials are not available in the shearing box");
+  ShearingBox sb;
+  sb.on = true;
+  sb.q = 1.5;
+  sb.omega = 1.0;
+  sb.Lx = 1.0;
+  sb.gauge = prm.get_string("ShearingBox.gauge") == "paper" ? ShearGauge::paper : ShearGauge::periodic;
+  return sb;
+}
+
+}  // namespace
+
+double mri_b0(int m) { return std::sqrt(15.0) / (8.0 * std::numbers::pi * m); }
+
+InitialConditions mri_2d(const config::Params& prm, bool netflux) {
+  InitialConditions ic;
+  ic.box.dim = 2;
+  ic.box.L = {1, 1, 1};
+  ic.box.shear = shearing_box_from(prm);
+  const ShearingBox& sb = ic.box.shear;
+  const int n = static_cast<int>(prm.get_int("Scene.resolution"));
+  const double B0 = prm.get_double("Scene.B0"), dvmax = prm.get_double("Scene.perturbation");
+  const auto bulk = prm.get_double_list("Scene.velocity");
+  std::mt19937_64 rng(static_cast<std::uint64_t>(prm.get_int("Scene.seed")));
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double m = 1.0 / (static_cast<double>(n) * n), k = 2 * std::numbers::pi;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const std::array<double, 3> pos{(i + 0.5) / n, (j + 0.5) / n, 0};
+      const double x = sb.x_of(pos[0]);
+      std::array<double, 3> v{0, 0, -sb.shear_rate() * x};
+      for (int d = 0; d < 3 && d < static_cast<int>(bulk.size()); ++d) v[d] += bulk[d];
+      v[0] += dvmax * u(rng);
+      v[1] += dvmax * u(rng);
+      const std::array<double, 3> B{0, netflux ? B0 : B0 * std::sin(k * x), 0};
+      const std::array<double, 3> A{0, 0, netflux ? 0.0 : B0 * std::cos(k * x) / k};
+      ic.add(pos, m, 1.0, 1.0, v, B, A);
+    }
+  if (netflux) ic.B0 = {0, B0, 0};
+  return ic;
+}
+
+}  // namespace vpmhd

@@ -1,0 +1,12 @@
+#pragma once
+// The shearing-box scenes mri_2d and mri_2d_netflux (scenes/mri.cpp).
+#include "scenes/scenes.hpp"
+
+namespace vpmhd {
+
+// The field of the paper's MRI set-up, sqrt(15) / (8 pi m): the mode m fastest in ideal MRI.
+double mri_b0(int m);
+
+InitialConditions mri_2d(const config::Params& prm, bool netflux);
+
+}  // namespace vpmhd
