@@ -41,7 +41,8 @@ std::vector<ParamSpec> build() {
             "uniform: a bulk velocity; when given, the box moves rigidly (only positions are perturbed); "
             "mri_2d*: added to the shear flow (a uniform epicycle)"),
       integer("Scene.slab_layers", "0", 0, 1e5,
-              "orszag_tang_3d: 0 for the unit cube, else a periodic slab this many lattice layers thick"),
+              "orszag_tang_3d: 0 for the unit cube, else a periodic slab this many lattice layers thick; "
+              "mri_2d*: else a radially narrow box this many layers wide (the channel mode needs no width)"),
       real("Scene.eps_p", "0.2", 0, 1, "perturbation amplitude of the scene (its meaning is scene-specific)"),
       real("Scene.perturbation", "0.0", 0, 1, "relative lattice/velocity perturbation used by test scenes"),
       integer("Scene.seed", "42", 0, 2147483647, "random seed of the perturbations"),

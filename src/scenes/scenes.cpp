@@ -383,6 +383,7 @@ const std::vector<SceneInfo>& scene_list() {
        {{"Scene.resolution", "64"},
         {"Scene.B0", "0.03852527775384374"},
         {"Scene.perturbation", "0.005"},
+        {"Scene.eps_p", "0.0"},
         {"Hydro.gamma", "1.6666666666666667"},
         {"MHD.scheme", "vp"},
         {"TimeIntegration.time_end", "10.0"},
@@ -459,7 +460,10 @@ SceneSize scene_size(const config::Params& prm) {
     z.n = 2 * n * n;
   else if (name == "mhd_blast_2d")
     z.n = n * std::floor(1.5 * n);
-  else if (name == "orszag_tang_3d") {
+  else if (name == "mri_2d" || name == "mri_2d_netflux") {
+    const double layers = static_cast<double>(prm.get_int("Scene.slab_layers"));
+    z.n = n * (layers > 0 ? layers : n);
+  } else if (name == "orszag_tang_3d") {
     const double layers = static_cast<double>(prm.get_int("Scene.slab_layers"));
     z.n = n * n * (layers > 0 ? layers : n);
   } else
