@@ -3,12 +3,14 @@
 theory (q Omega / 2 = 0.75 for B0 = sqrt(15)/(8 pi m), m = 4).
 
     /usr/bin/python3 examples/mri_2d/growth.py [--vpmhd BIN] [--schemes vp,direct,cg]
-        [--resolution 64] [--layers 0] [--eps 1e-4] [--fit 0.5,2.5] [--out DIR] [--threads N]
+        [--resolution 64] [--layers 0] [--eps 1e-4] [--fit 0.25,1.0] [--out DIR] [--threads N]
 
 Each scheme runs the scene seeded with the growing eigenmode only (Scene.perturbation = 0,
 Scene.eps_p = EPS: its radial velocity amplitude), snapshots every 0.25; --layers L > 0 runs a
 radially narrow box of L lattice layers (the channel mode does not depend on x). The rate is the
-least-squares slope of ln |sum V B_x exp(-i k y)| over the --fit window. Prints, per scheme,
+least-squares slope of ln |sum V B_x exp(-i k y)| over the --fit window (it ends at t = 1: on the
+perfect lattice a grid-scale mode grows from round-off and reaches the channel mode near t = 1.5,
+docs/shearing_box.md). Prints, per scheme,
     rate[scheme] = ... theory ... (error %) wall ... s
 and writes growth.json and growth.png (ln amplitude against t, with the theory slope) to DIR.
 """
@@ -60,7 +62,7 @@ def main(argv=None):
     ap.add_argument("--resolution", type=int, default=64)
     ap.add_argument("--layers", type=int, default=0)
     ap.add_argument("--eps", type=float, default=1e-4)
-    ap.add_argument("--fit", default="0.5,2.5")
+    ap.add_argument("--fit", default="0.25,1.0")
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--out", default="output/mri_growth")
     args = ap.parse_args(argv)

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """mri_2d: the paper's Figures 10 and 11 (B1 = B_x and B2 = B_z maps, one row per run, at
-t = 10, 16, 18), the magnetic energy of each run against time with the linear-theory slope
+t = 10, 16, 18), the magnetic energy each run gains against time with the linear-theory slope
 2 s = q Omega = 1.5, and the boundary noise of B2.
 
     /usr/bin/python3 examples/mri_2d/plot.py OUTPUT_DIR [OUTPUT_DIR2 ...] [--labels cg,vp]
@@ -53,19 +53,23 @@ def field_maps(runs, labels, times, comp, name, path):
 
 
 def energy_plot(runs, labels, path):
+    """The magnetic energy gained since t = 0 (the initial field's own energy apart), with the
+    linear-theory slope 2 s = 1.5 drawn through the first run at half its end time."""
     fig, ax = plt.subplots(figsize=(6, 4))
     for d, lab in zip(runs, labels):
         st = vpmhd_snap.read_statistics(d)
-        ax.semilogy(st["time"], st["e_mag"], label=lab)
+        de = st["e_mag"] - st["e_mag"][0]
+        ok = de > 0
+        ax.semilogy(st["time"][ok], de[ok], label=lab)
     st = vpmhd_snap.read_statistics(runs[0])
-    t, e = st["time"], st["e_mag"]
-    k = int(np.argmin(np.abs(t - 4.0)))
-    tt = np.linspace(0, t[-1], 50)
-    ax.semilogy(tt, e[k] * np.exp(2 * mc.theory_rate(8 * np.pi) * (tt - t[k])), "k--", lw=0.8,
+    t, de = st["time"], st["e_mag"] - st["e_mag"][0]
+    k = int(np.argmin(np.abs(t - 0.5 * t[-1])))
+    tt = np.linspace(0.25 * t[-1], t[-1], 20)
+    ax.semilogy(tt, de[k] * np.exp(2 * mc.theory_rate(8 * np.pi) * (tt - t[k])), "k--", lw=0.8,
                 label="linear theory, 2s = 1.5")
-    ax.set_ylim(0.3 * np.min(e), 3 * np.max(e))
+    ax.set_ylim(1e-3 * np.max(de), 3 * np.max(de))
     ax.set_xlabel("t")
-    ax.set_ylabel(r"$E_{\rm mag}$")
+    ax.set_ylabel(r"$E_{\rm mag}(t) - E_{\rm mag}(0)$")
     ax.legend()
     fig.tight_layout()
     fig.savefig(path, dpi=120)
