@@ -55,7 +55,7 @@ std::vector<std::string> hydro_box(double U) {
 
 }  // namespace
 
-TEST_CASE("the shearing box holds its equilibrium to round-off", "[shearing_box]") {
+TEST_CASE("the shearing box holds its equilibrium to round-off", "[regression][shearing_box]") {
   auto sim = test::quiet_sim("mri_2d_netflux", hydro_box(0.0));
   const Relative r0 = relative_state(*sim);
   for (int s = 0; s < 100; ++s) sim->step();
@@ -68,7 +68,8 @@ TEST_CASE("the shearing box holds its equilibrium to round-off", "[shearing_box]
   CHECK(spread(r.P) < 1e-13);
 }
 
-TEST_CASE("a uniform radial flow in the shearing box is one epicycle, across the x boundary", "[shearing_box]") {
+TEST_CASE("a uniform radial flow in the shearing box is one epicycle, across the x boundary",
+          "[regression][shearing_box]") {
   const double U = 0.2;
   auto sim = test::quiet_sim("mri_2d_netflux", hydro_box(U));
   std::vector<double> x0(sim->particles().n);
@@ -135,7 +136,7 @@ double fitted_rate(const std::vector<double>& t, const std::vector<double>& a) {
 // t = 1: on a perfect lattice a grid-scale mode (vertical wavenumber N/2 - 4) grows from round-off
 // and reaches the channel mode's amplitude near t = 1.5, with or without the shearing-box sources.
 TEST_CASE("the MRI channel mode grows at the rate of linear ideal-MRI theory (vp, 128 per unit length)",
-          "[shearing_box][mri]") {
+          "[validation][shearing_box][mri]") {
   const double T = 1.0;
   auto sim = test::quiet_sim(
       "mri_2d_netflux",
@@ -165,4 +166,48 @@ TEST_CASE("the MRI channel mode grows at the rate of linear ideal-MRI theory (vp
   CHECK(rate == Approx(theory).epsilon(0.05));
   CHECK(std::fabs(dm) < 1e-14);
   CHECK(std::fabs(dpy) < 1e-14);
+}
+
+namespace {
+
+// The largest deviation of B_z from its mean over each lattice row, over the largest |B_z|: the
+// channel mode does not depend on x, so every deviation is the boundary's error.
+double row_deviation(const Simulation& sim, int n) {
+  const Particles& p = sim.particles();
+  std::vector<double> sum(n, 0.0), cnt(n, 0.0);
+  auto row = [&](std::size_t i) { return static_cast<int>(std::lround(p.x[1][i] * n - 0.5)) % n; };
+  double bmax = 0;
+  for (std::size_t i = 0; i < p.n; ++i) {
+    const double bz = p.prim[i * p.n_prim + W_BZ];
+    sum[row(i)] += bz;
+    cnt[row(i)] += 1;
+    bmax = std::max(bmax, std::fabs(bz));
+  }
+  double dev = 0;
+  for (std::size_t i = 0; i < p.n; ++i)
+    dev = std::max(dev, std::fabs(p.prim[i * p.n_prim + W_BZ] - sum[row(i)] / cnt[row(i)]));
+  return dev / bmax;
+}
+
+double channel_row_deviation(const std::string& gauge) {
+  auto sim =
+      test::quiet_sim("mri_2d_netflux", {"MHD.scheme=vp", "Scene.resolution=64", "Scene.slab_layers=16",
+                                         "Scene.perturbation=0", "Scene.eps_p=1e-4", "ShearingBox.gauge=" + gauge,
+                                         "TimeIntegration.time_end=0.5", "Snapshots.times=[]", "Runtime.threads=1"});
+  while (sim->step()) {}
+  return row_deviation(*sim, 64);
+}
+
+}  // namespace
+
+TEST_CASE("the periodic gauge keeps A periodic: the channel mode's B_z stays x-independent",
+          "[regression][shearing_box]") {
+  const double periodic = channel_row_deviation("periodic"), paper = channel_row_deviation("paper");
+  WARN("channel mode, vp 64 x 16 layers, t = 0.5: max |B_z - row mean| / max |B_z| = "
+       << periodic << " (periodic gauge), " << paper << " (the paper's A1(x) = -A1(x + L))");
+  // Periodic A': nothing distinguishes a particle at the boundary, so B_z is the same along every
+  // row up to round-off of the O(1) shear terms. The paper's extension flips the x-independent part
+  // of A'_x across the boundary, an O(1) error of B_z next to it.
+  CHECK(periodic < 1e-9);
+  CHECK(paper > 1e-2);
 }
