@@ -131,6 +131,13 @@ TEST_CASE("a restarted run is bitwise the uninterrupted one", "[restart][integra
                  {"Scene.resolution=8", "Runtime.task_size=32", "MHD.scheme=cg", "TimeIntegration.global_step=false"},
                  6,
                  4});
+  // The shearing box is the scene's, not the checkpoint's: its images and sources must come back.
+  check_restart({"2D vp shearing box, paper gauge, radial flow, individual steps",
+                 "mri_2d",
+                 {"Scene.resolution=16", "Runtime.task_size=32", "ShearingBox.gauge=paper",
+                  "Scene.velocity=[0.3, 0, 0]", "TimeIntegration.global_step=false"},
+                 12,
+                 7});
   // Output times on both sides of the checkpoint: the timeline's segments and snapshot numbers go on.
   check_restart({"1D none, output times",
                  "sod_1d",

@@ -206,6 +206,12 @@ void refresh_recursive(Cells& cs, int ci, const Particles& p, int dim) {
 }
 }  // namespace
 
+void shear_images(Cells& cells, const ShearingBox& sb) {
+  for (auto& pr : cells.pairs) shear_image(sb, pr.image);
+  for (auto& list : cells.neighbours)
+    for (auto& entry : list) shear_image(sb, entry.second);
+}
+
 void refresh_cell_bounds(Cells& cells, int top, const Particles& p, int dim) { refresh_recursive(cells, top, p, dim); }
 
 }  // namespace vpmhd

@@ -57,6 +57,10 @@ struct Cells {
 // `target` the wanted particles per top cell; throws if the box cannot hold 2 cells per side.
 Cells build_cells(Particles& p, const Box& box, double reach, int target, int split_size);
 
+// Fill the shearing box's transforms into every image of restored cells (the checkpoint keeps
+// their offsets and velocity jumps, the box its parameters).
+void shear_images(Cells& cells, const ShearingBox& sb);
+
 // Recompute the bounding boxes and hmax of a top cell's tree from its particles.
 void refresh_cell_bounds(Cells& cells, int top, const Particles& p, int dim);
 

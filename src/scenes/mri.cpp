@@ -21,9 +21,9 @@
 
 namespace vpmhd {
 
-namespace {
-
-ShearingBox shearing_box_from(const config::Params& prm) {
+ShearingBox scene_shearing_box(const config::Params& prm) {
+  const std::string name = prm.get_string("Scene.name");
+  if (name != "mri_2d" && name != "mri_2d_netflux") return {};
   const long dim = prm.get_int("Scene.dimension");
   if (dim != 0 && dim != 2)
     throw config::ParamError("Scene.dimension=" + std::to_string(dim) + ": the shearing box scenes are 2D");
@@ -33,10 +33,11 @@ ShearingBox shearing_box_from(const config::Params& prm) {
   sb.on = true;
   sb.q = 1.5;
   sb.omega = 1.0;
-  sb.Lx = 1.0;
   sb.gauge = prm.get_string("ShearingBox.gauge") == "paper" ? ShearGauge::paper : ShearGauge::periodic;
   return sb;
 }
+
+namespace {
 
 // The growing ideal-MRI channel mode of vertical wavenumber k in a uniform vertical field B0
 // (incompressible, k_x = 0): s^4 + s^2 (kappa^2 + 2 w^2) + w^2 (w^2 - 2 q Omega^2) = 0 with
@@ -67,7 +68,7 @@ InitialConditions mri_2d(const config::Params& prm, bool netflux) {
   const int n = static_cast<int>(prm.get_int("Scene.resolution"));
   const int layers = static_cast<int>(prm.get_int("Scene.slab_layers")), nx = layers > 0 ? layers : n;
   ic.box.L = {static_cast<double>(nx) / n, 1, 1};
-  ic.box.shear = shearing_box_from(prm);
+  ic.box.shear = scene_shearing_box(prm);
   ic.box.shear.Lx = ic.box.L[0];
   const ShearingBox& sb = ic.box.shear;
   const double B0 = prm.get_double("Scene.B0"), dvmax = prm.get_double("Scene.perturbation");

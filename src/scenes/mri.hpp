@@ -11,6 +11,10 @@ double mri_b0(int m);
 // vertical field B0 (incompressible linear theory; q Omega / 2 at the fastest k).
 double mri_growth_rate(const ShearingBox& sb, double k, double B0);
 
+// The shearing box a scene asks for (off for every scene but mri_2d*); the generator sets its
+// radial side from the box, a restart from the checkpoint's box.
+ShearingBox scene_shearing_box(const config::Params& prm);
+
 InitialConditions mri_2d(const config::Params& prm, bool netflux);
 
 }  // namespace vpmhd

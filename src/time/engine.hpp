@@ -201,6 +201,10 @@ class Engine final : public Simulation {
   void restore(const std::string& path, const io::CheckpointInfo& info) override {
     io::read_checkpoint(path, st_, cells_);
     for (int d = 0; d < 3; ++d) cfg_.B0[d] = st_.B0[d];
+    if (cfg_.shear.on) {
+      cfg_.shear.Lx = st_.box.shear.Lx = st_.box.L[0];
+      shear_images(cells_, cfg_.shear);
+    }
     graph_ = tasks::step_graph(cells_, S::passes(cfg_));
     eos_ = collect_end_of_step<Dim, S>(st_.p, cfg_, st_.faces.fallbacks.load());
     ic_ = StartupFields{};

@@ -9,6 +9,7 @@
 #include "config/params.hpp"
 #include "hydro/config.hpp"
 #include "io/run_directory.hpp"
+#include "scenes/mri.hpp"
 #include "scenes/scenes.hpp"
 #include "time/dispatch.hpp"
 #include "time/memory.hpp"
@@ -96,6 +97,7 @@ std::unique_ptr<Simulation> make_restarted_simulation(const std::string& checkpo
   const config::Params prm = params_from_text(info.params_yaml, checkpoint, {"Snapshots.directory=\"" + quoted + "\""});
   InitialConditions ic;  // no particles: they come from the checkpoint
   ic.box.dim = info.dimension;
+  ic.box.shear = scene_shearing_box(prm);
   ic.time = info.t_begin;
   auto sim = make_engine(prm, std::move(ic), opts, info.mhd_scheme);
   sim->restore(checkpoint, info);
