@@ -94,9 +94,12 @@ struct VP : SmoothedPotential<VP> {
     const bool periodic = cfg.shear.on && cfg.shear.gauge == ShearGauge::periodic;
     const double S = cfg.shear.shear_rate();
     const double vx = p.v[0][i], vy = p.v[1][i];
-    const double vz = periodic ? p.v[2][i] + S * cfg.shear.x_of(p.x[0][i]) : p.v[2][i];
+    // The drift has moved x already: the shear is taken at the middle of the path.
+    const double xm = cfg.shear.x_of(p.x[0][i] - 0.5 * dt * vx);
+    const double vz = periodic ? p.v[2][i] + S * xm : p.v[2][i];
     const double vxb[2] = {vy * B[2] - vz * B[1], vz * B[0] - vx * B[2]};
-    const double gauge_x = periodic ? S * A[2] : 0.0;
+    const double Az_mid = A[2] + 0.5 * dt * (vx * cfg.B0[1] - vy * cfg.B0[0]);  // A'_z halfway along
+    const double gauge_x = periodic ? S * Az_mid : 0.0;
     for (int k = 0; k < 2; ++k) A[k] += dt * (vxb[k] + vx * dA(p, i, k, 0) + vy * dA(p, i, k, 1));
     A[0] += dt * gauge_x;
   }
