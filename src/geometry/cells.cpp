@@ -147,10 +147,11 @@ void build_pairs(Cells& cs, const Box& box) {
       std::array<int, 3> nb{};
       Image img;
       for (int d = 0; d < 3; ++d) nb[d] = periodic_image(ijk[d] + offsets[k][d], cs.n[d], box.L[d], img.dx[d]);
+      shear_image(box.shear, img);
       const int cj = cs.top_index(nb);
       cs.pairs.push_back({c, cj, img, static_cast<int>(k)});
       cs.neighbours[c].push_back({cj, img});
-      Image back;
+      Image back = img;
       for (int d = 0; d < 3; ++d) back.dx[d] = -img.dx[d], back.dv[d] = -img.dv[d], back.dA[d] = -img.dA[d];
       cs.neighbours[cj].push_back({c, back});
     }
@@ -204,6 +205,12 @@ void refresh_recursive(Cells& cs, int ci, const Particles& p, int dim) {
   cw.hmax = hmax;
 }
 }  // namespace
+
+void shear_images(Cells& cells, const ShearingBox& sb) {
+  for (auto& pr : cells.pairs) shear_image(sb, pr.image);
+  for (auto& list : cells.neighbours)
+    for (auto& entry : list) shear_image(sb, entry.second);
+}
 
 void refresh_cell_bounds(Cells& cells, int top, const Particles& p, int dim) { refresh_recursive(cells, top, p, dim); }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "boundary/image.hpp"
+#include "boundary/shearing_box.hpp"
 #include "core/particles.hpp"
 
 namespace vpmhd {
@@ -15,6 +16,7 @@ namespace vpmhd {
 struct Box {
   std::array<double, 3> L{1, 1, 1};
   int dim = 3;
+  ShearingBox shear;  // off unless the scene is a shearing box
 };
 
 struct Cell {
@@ -54,6 +56,10 @@ struct Cells {
 // `reach` is the largest search radius any interaction may need before the next rebuild;
 // `target` the wanted particles per top cell; throws if the box cannot hold 2 cells per side.
 Cells build_cells(Particles& p, const Box& box, double reach, int target, int split_size);
+
+// Fill the shearing box's transforms into every image of restored cells (the checkpoint keeps
+// their offsets and velocity jumps, the box its parameters).
+void shear_images(Cells& cells, const ShearingBox& sb);
 
 // Recompute the bounding boxes and hmax of a top cell's tree from its particles.
 void refresh_cell_bounds(Cells& cells, int top, const Particles& p, int dim);

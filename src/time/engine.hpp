@@ -205,6 +205,10 @@ class Engine final : public Simulation {
   void restore(const std::string& path, const io::CheckpointInfo& info) override {
     io::read_checkpoint(path, st_, cells_);
     for (int d = 0; d < 3; ++d) cfg_.B0[d] = st_.B0[d];
+    if (cfg_.shear.on) {
+      cfg_.shear.Lx = st_.box.shear.Lx = st_.box.L[0];
+      shear_images(cells_, cfg_.shear);
+    }
     graph_ = tasks::step_graph(cells_, S::passes(cfg_));
     eos_ = collect_end_of_step<Dim, S>(st_.p, cfg_, st_.faces.fallbacks.load());
     ic_ = StartupFields{};
@@ -273,6 +277,8 @@ class Engine final : public Simulation {
     Integrator<Dim, S> I{p, cfg_};
     const std::int64_t now = st_.timeline.tick();
     for (std::size_t i = 0; i < p.n; ++i) I.drift(i, now, st_.timeline.tick_size());
+    if (cfg_.shear.on)
+      for (std::size_t i = 0; i < p.n; ++i) shear_wrap(cfg_.shear, p, i);
     for (int d = 0; d < Dim; ++d)
       for (std::size_t i = 0; i < p.n; ++i) wrap_position(p.x[d][i], st_.box.L[d]);
     cells_ = build_cells(p, st_.box, 1.3 * hmax, task_size_, split_size_);
