@@ -149,7 +149,10 @@ void RunOutput::step_row(long step, double time, double dt, const std::vector<lo
     if (!per_bin[b]) continue;
     if (bmin < 0) bmin = static_cast<int>(b);
     bmax = static_cast<int>(b);
-    bins += (bins.empty() ? "" : ";") + std::to_string(b) + ":" + std::to_string(per_bin[b]);
+    if (!bins.empty()) bins += ';';
+    bins += std::to_string(b);
+    bins += ':';
+    bins += std::to_string(per_bin[b]);
   }
   if (stats_enabled_ && step % stats_every_ == 0) {
     stats_ << step << ',' << time << ',' << dt << ',' << active << ',' << t.mass << ',' << t.momentum[0] << ','
