@@ -80,12 +80,13 @@ TEST_CASE("vp's strong-field blast stays off the floor and point-symmetric with 
   CHECK(vp.floored_max <= direct.floored_max);
   CHECK(vp.floored_max == 0);
   CHECK(vp.switched_max > 0);  // it is the switch that keeps them off
-  // Symmetric to round-off accumulated over the run (measured 1.5e-11; direct 2.6e-14), where
+  // Symmetric to round-off accumulated over the run (measured 1.8e-10; direct 7.2e-13), where
   // the floor broke it to 1e-3.
   CHECK(vp.symmetry < 1e-9);
   CHECK(vp_off.symmetry > 1e-5);
-  // The switch trades energy conservation for positivity where u_E was lost: measured +2.4 %.
-  CHECK(vp.energy_change < 0.05);
+  // E is left as the fluxes made it: the energy error is the scheme's (measured 2.2e-3; 3.5e-4
+  // without the switch), not the +2.4 % a reset of E to the entropy's u gives.
+  CHECK(vp.energy_change < 0.01);
 }
 
 TEST_CASE("Orszag-Tang 64^2 vp-MFM to t=1.2 never touches the floor", "[regression][floors][long]") {

@@ -57,6 +57,8 @@ std::vector<ParamSpec> build() {
       real("Hydro.dual_energy", "1e-3", 0, 1,
            "dual energy: where u from the total energy is below this fraction of the kinetic plus magnetic "
            "energy, u comes from the entropy P/rho^gamma (0: never)"),
+      flag("Hydro.dual_energy_resync", "false",
+           "after a kick that took u from the entropy, reset the total energy to it (not conservative)"),
       text("Hydro.floor_policy", "warn", "particles on Hydro.u_floor: warn at the end of the run, or stop at once",
            {"warn", "stop"}),
 

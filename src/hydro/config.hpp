@@ -17,6 +17,7 @@ struct PhysicsConfig {
   bool first_order_retry = true;
   double u_floor = 1e-12;
   double dual_energy = 0;  // Hydro.dual_energy: the thermal fraction below which u comes from the entropy
+  bool dual_energy_resync = false;  // Hydro.dual_energy_resync: reset E to the entropy's u after a kick
   double cfl = 0.3;
   // MHD (Eq. 3, 14-17)
   bool powell = true;

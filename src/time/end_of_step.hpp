@@ -9,6 +9,7 @@
 
 #include "core/particles.hpp"
 #include "hydro/config.hpp"
+#include "hydro/dual_energy.hpp"
 #include "time/simulation.hpp"
 #include "time/timeline.hpp"
 
@@ -60,7 +61,9 @@ EndOfStep collect_end_of_step(const Particles& p, const PhysicsConfig& cfg, long
     t.e_kin += ek;
     t.e_mag += em;
     // On the floor as a snapshot would show it: the thermal energy left by the conserved state.
-    if ((c[C_ENERGY] - ek - em) / c[C_MASS] <= cfg.u_floor) ++t.floored;
+    const double m = c[C_MASS];
+    if (thermal_energy((c[C_ENERGY] - ek - em) / m, (ek + em) / m, p.entropy[i], m / p.volume[i], cfg) <= cfg.u_floor)
+      ++t.floored;
     if (p.flags[i] & 16) ++t.dual_energy;
     const double dm = S::template divb_measure<Dim>(p, cfg, i);
     t.divb_max = std::max(t.divb_max, dm);

@@ -11,6 +11,7 @@
 #include "boundary/image.hpp"
 #include "geometry/cells.hpp"
 #include "hydro/config.hpp"
+#include "hydro/dual_energy.hpp"
 #include "io/snapshot.hpp"
 
 namespace vpmhd {
@@ -54,7 +55,7 @@ std::vector<io::Dataset> export_datasets(const Particles& p, const Box& box, con
     const double em = S::template magnetic_energy<Dim>(p, cfg, i);
     M.f[i] = m;
     R.f[i] = m / vol;
-    U.f[i] = std::max((c[C_ENERGY] - 0.5 * m * v2 - em) / m, cfg.u_floor);
+    U.f[i] = thermal_energy((c[C_ENERGY] - 0.5 * m * v2 - em) / m, 0.5 * v2 + em / m, p.entropy[i], R.f[i], cfg);
     P.f[i] = (cfg.gamma - 1.0) * R.f[i] * U.f[i];
   }
   std::vector<io::Dataset> out{X, V, M, R, U, P, B};

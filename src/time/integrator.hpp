@@ -97,8 +97,10 @@ struct Integrator {
     if (!initial) dual_energy(i);
   }
 
-  // After a kick: the entropy follows a trusted thermal energy; an untrusted one is replaced by
-  // the entropy's, and the total energy with it, so that the state stays one state.
+  // After a kick: the entropy follows a trusted thermal energy. Where it is not trusted, the
+  // pressure comes from the entropy and E keeps what the fluxes gave it, so energy stays
+  // conserved (the deficit is repaid if the field gives its energy back); with
+  // Hydro.dual_energy_resync E is reset to the entropy's u instead (Bryan et al.'s choice).
   void dual_energy(std::size_t i) {
     double* u = &p.cons[i * p.n_cons];
     const double m = u[C_MASS], rho = m / p.volume[i];
@@ -111,7 +113,8 @@ struct Integrator {
       p.flags[i] &= static_cast<std::uint8_t>(~16u);
       return;
     }
-    u[C_ENERGY] = m * std::max(thermal_of_entropy(p.entropy[i], rho, cfg), cfg.u_floor) + ek + em;
+    if (cfg.dual_energy_resync)
+      u[C_ENERGY] = m * std::max(thermal_of_entropy(p.entropy[i], rho, cfg), cfg.u_floor) + ek + em;
     p.flags[i] |= 16;
   }
 };

@@ -31,6 +31,7 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.first_order_retry = prm.get_bool("Hydro.riemann_first_order_retry");
   c.u_floor = prm.get_double("Hydro.u_floor");
   c.dual_energy = prm.get_double("Hydro.dual_energy");
+  c.dual_energy_resync = prm.get_bool("Hydro.dual_energy_resync");
   c.cfl = prm.get_double("TimeIntegration.cfl");
   c.powell = prm.get_bool("MHD.powell");
   c.dedner = prm.get_bool("MHD.dedner");
