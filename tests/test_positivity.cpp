@@ -89,7 +89,7 @@ TEST_CASE("vp's strong-field blast stays off the floor and point-symmetric with 
   CHECK(vp.energy_change < 0.01);
 }
 
-TEST_CASE("Orszag-Tang 64^2 vp-MFM to t=1.2 never touches the floor", "[regression][floors][long]") {
+TEST_CASE("Orszag-Tang at 64x64, vp-MFM, to t=1.2 never touches the floor", "[regression][floors][long]") {
   const Outcome vp = run("orszag_tang_2d",
                          {"Scene.resolution=64", "MHD.scheme=vp", "TimeIntegration.time_end=1.2", "Snapshots.times=[]"},
                          0.5, 0.5);
