@@ -201,7 +201,12 @@ TEST_CASE("a dumped VP step is a well-formed trace in dependency order with smoo
     const std::int64_t overlap = both_running(smooth, flux);
     WARN(early << " of " << flux.size() << " flux tasks started before the last of " << smooth.size()
                << " vp_smooth tasks ended; vp_smooth and flux ran at the same time for " << overlap * 1e-3 << " us");
+#ifndef VPMHD_THREAD_SANITIZER
+    // oneTBB runs a flux task as soon as its cells' smoothing is done. The plain FIFO executor of
+    // ThreadSanitizer builds (tasks/thread_executor.hpp) runs ready tasks in the order they became
+    // ready, which promises no overlap; there the trace is checked for order only.
     CHECK(early > 0);
+#endif
   }
 }
 
