@@ -60,7 +60,8 @@ EndOfStep collect_end_of_step(const Particles& p, const PhysicsConfig& cfg, long
     const double ek = 0.5 * p2 / c[C_MASS], em = S::template magnetic_energy<Dim>(p, cfg, i);
     t.e_kin += ek;
     t.e_mag += em;
-    // On the floor as a snapshot would show it: the thermal energy left by the conserved state.
+    // On the floor as a snapshot would show it: the thermal energy the conserved state and the
+    // entropy give (src/hydro/dual_energy.hpp).
     const double m = c[C_MASS];
     if (thermal_energy((c[C_ENERGY] - ek - em) / m, (ek + em) / m, p.entropy[i], m / p.volume[i], cfg) <= cfg.u_floor)
       ++t.floored;
