@@ -110,6 +110,9 @@ if(VPMHD_BUILD_TESTS)
       --reference-bin $<TARGET_FILE:vpmhd_reference>)
   set_tests_properties("verify.py --quick runs the speed and accuracy pipeline end to end"
     PROPERTIES LABELS "validation;verify" TIMEOUT 900)
+  add_test(NAME "the Orszag-Tang centre diagnostic measures known hot spots"
+    COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/test_centre.py)
+  set_tests_properties("the Orszag-Tang centre diagnostic measures known hot spots" PROPERTIES LABELS "unit;verify")
   add_test(NAME "kill -9 at every harmful place and at random moments, restart, bitwise the uninterrupted run"
     COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/kill_trials.py --vpmhd $<TARGET_FILE:vpmhd>
       --work ${CMAKE_BINARY_DIR}/kill_trials)

@@ -3,17 +3,22 @@
 paper's Figures 2, 3 and 5), the central vortex pressure and the point-symmetry error.
 
     /usr/bin/python3 examples/orszag_tang_2d/plot.py OUTPUT_DIR [OUTPUT_DIR2 ...]
-        [--labels a,b] [--times 0.5,1.0] [--fields rho,P,B2] [--out PNG]
+        [--labels a,b] [--times 0.5,1.0] [--fields rho,P,B2] [--out PNG] [--reference REF.h5]
 
 Each requested time uses the run's snapshot nearest to it. Maps are drawn with tripcolor on
 the particle positions; colour scales are shared down each column, so runs compare directly.
 
 Prints, for each run and (snapshot) time t,
     P_center[label,t] = ...  mean gas pressure of the particles within r < 0.03 of (0.5, 0.5)
-                             (the paper's "central vortex pressure": Athena gives ~0.68 at t=1)
+                             (the paper's "central vortex pressure")
+    centre[label,t] = ...    the peak P within r < 0.02 and the shape of the half-peak region
+                             (examples/common/centre.py): a mesh code's centre at t = 1 is a
+                             sheet (aspect about 2), a spike is round and a few spacings across
     sym[label,t] = ...       point-symmetry error: the density binned (bin mean) on a 128^2
                              grid g, mean |g - rot180(g)| / mean g over bins filled in both
-and writes them to orszag_tang_errors.json next to the PNG.
+and writes them to orszag_tang_errors.json next to the PNG. With --reference (a vpmhd_reference
+HDF5 file, docs/reference.md) it also draws P on [0.35, 0.65]^2 for every run at the reference's
+time beside the reference's own map, one colour scale, into PNG's name + "_centre.png".
 """
 
 import argparse
@@ -29,6 +34,7 @@ import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
+import centre  # noqa: E402
 import maps  # noqa: E402
 import vpmhd_snap  # noqa: E402
 
@@ -78,6 +84,7 @@ def main(argv=None):
     ap.add_argument("--cmap", default="viridis", help="matplotlib colour map")
     ap.add_argument("--out", help="PNG to write (default OUTPUT_DIR/orszag_tang_2d.png)")
     ap.add_argument("--basename", default="snapshot", help="snapshot base name")
+    ap.add_argument("--reference", help="vpmhd_reference HDF5 file for the zoomed centre maps")
     args = ap.parse_args(argv)
 
     times = [float(t) for t in args.times.split(",") if t.strip()]
@@ -122,6 +129,9 @@ def main(argv=None):
                                    "B2_max": float(np.max(q["B2"]))}
             print(f"P_center[{label},{key}] = {pc:.6g}")
             print(f"sym[{label},{key}] = {sym:.6e}")
+            c, _ = centre.particle_centre(s)
+            results[label][key]["centre"] = c
+            print(f"centre[{label},{key}] = {centre.describe(c)}")
             tri, gq = maps.periodic_triangulation(pos, box, {f: q[f] for f in fields})
             row.append((tri, gq, t, box))
         map_rows.append(row)
@@ -161,7 +171,38 @@ def main(argv=None):
     with open(jpath, "w") as fh:
         json.dump({"r_center": R_CENTER, "sym_grid": SYM_GRID, "runs": results}, fh, indent=2)
     print(f"wrote {jpath}")
+    if args.reference:
+        centre_maps([(d, vpmhd_snap.snapshots(d, args.basename)) for d in args.output_dirs], labels,
+                    args.reference, os.path.splitext(out)[0] + "_centre.png", args.cmap)
     return 0
+
+
+def centre_maps(runs, labels, ref_path, out, cmap):
+    """P on the centre window, the reference first, then each run at the reference's time."""
+    import h5py
+    with h5py.File(ref_path, "r") as f:
+        ref = {k: f[k][()] for k in ("x", "y", "P")}
+        t_ref = float(f.attrs["time"])
+    c, (s, grid) = centre.mesh_centre(ref)
+    panels = [(f"mesh {len(ref['x'])}$^2$", c, grid)]
+    print(f"centre[reference,{t_ref:.4g}] = {centre.describe(c)}")
+    for (d, files), label in zip(runs, labels):
+        snap = vpmhd_snap.load(maps.nearest_snapshots(d, files, [t_ref])[0])
+        c, (_, grid) = centre.particle_centre(snap)
+        panels.append((f"{label} (t = {snap['Time']:.3g})", c, grid))
+    vmax = max(float(np.max(g)) for _, _, g in panels)
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.0 * len(panels), 3.4), squeeze=False,
+                             layout="constrained")
+    ext = (s[0], s[-1], s[0], s[-1])
+    for ax, (title, c, grid) in zip(axes[0], panels):
+        im = ax.imshow(grid, origin="lower", extent=ext, cmap=cmap, vmin=0, vmax=vmax)
+        if np.min(grid) < 0.5 * c["peak"]:
+            ax.contour(s, s, grid, levels=[0.5 * c["peak"]], colors="w", linewidths=0.8)
+        ax.set_title(f"{title}\npeak {c['peak']:.3f}, aspect {c['aspect']:.2f}", fontsize=8)
+        ax.tick_params(labelsize=7)
+    fig.colorbar(im, ax=axes[0].tolist(), shrink=0.8, label="P (white: half the peak)")
+    fig.savefig(out, dpi=110)
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

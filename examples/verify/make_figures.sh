@@ -2,7 +2,7 @@
 # The paper's figures from the runs of examples/verify/verify.py (docs/accuracy.md):
 #   examples/verify/make_figures.sh [VERIFY_OUT] [DOCS_DIR]     (default output/verify, docs)
 # Figure 1 (Brio-Wu, brio_wu/plot.py), Figures 2, 3 and 5 (Orszag-Tang 2D maps at t = 0.5 and 1,
-# orszag_tang_2d/plot.py), Figure 7 (Orszag-Tang 3D slices, orszag_tang_3d/plot.py) and the
+# orszag_tang_2d/plot.py, with the zoomed centre beside the mesh reference's), Figure 7 (Orszag-Tang 3D slices, orszag_tang_3d/plot.py) and the
 # energies / div B of the Orszag-Tang runs (common/energy_plot.py). A figure whose runs are
 # missing is skipped with a note (exit status 1 at the end).
 set -uo pipefail
@@ -32,8 +32,12 @@ else status=1; fi
 ot=(orszag_tang_2d_r128_direct_mfm orszag_tang_2d_r128_vp_mfm)
 if have "${ot[@]}"; then
   # shellcheck disable=SC2046
+  # With the 512^2 mesh reference at t = 1, also the zoomed centre (..._centre.png).
+  ref1="$here/output/references/orszag_tang_2d_r512_t1.h5"
+  centre_args=()
+  [[ -f "$ref1" ]] && centre_args=(--reference "$ref1")
   $py "$here/examples/orszag_tang_2d/plot.py" $(dirs "${ot[@]}") --times 0.5,1.0 \
-    --out "$figs/verify_fig2_3_5_ot2d_r128.png" || status=1
+    --out "$figs/verify_fig2_3_5_ot2d_r128.png" "${centre_args[@]}" || status=1
   # shellcheck disable=SC2046
   $py "$here/examples/common/energy_plot.py" $(dirs "${ot[@]}") \
     --out "$figs/verify_ot2d_r128_energy.png" || status=1

@@ -22,6 +22,8 @@ Errors (per run and per analysed time):
   P_centre_kernel     Orszag-Tang t = 1: Shepard kernel estimate of P at (0.5, 0.5) with the
                       cubic spline of support H = SmoothingLength of the nearest particle
   P_centre_peak       the largest P of the particles within r < 0.02 of the centre
+  centre, centre_reference   Orszag-Tang: the peak and the half-peak region's aspect ratio and
+                      axes (examples/common/centre.py) of the run and of its reference
   sym                 max_i |rho_i - rho_j(i)| / max rho, j(i) the particle nearest the point
                       mirror of x_i (about the box centre; the blast centre for mhd_blast_2d)
   divb_mean, divb_max h|div B|/|B| from statistics.csv (last row; *_peak: largest over the run)
@@ -55,6 +57,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(HERE, "..", "common"))
 import vpmhd_snap  # noqa: E402
+import centre as ot_centre  # noqa: E402
 
 MHD_SCHEMES = ["direct", "cg", "vp", "ep"]
 HYDRO_SCHEMES = ["mfm", "mfv"]
@@ -591,6 +594,8 @@ def analyse(run, out, refs):
                 X, Y = np.meshgrid(ref["x"], ref["y"])
                 near = np.hypot(X - 0.5, Y - 0.5) < 0.02
                 ent["P_centre_peak_reference"] = float(np.max(ref["P"][near]))
+                ent["centre_reference"] = ot_centre.mesh_centre(ref)[0]
+            ent["centre"] = ot_centre.particle_centre(s)[0]
         if centre is not None:
             ent["sym"] = symmetry_error(s, centre)
         ent["status"] = "ok"
@@ -963,6 +968,13 @@ def markdown_tables(data):
                 other.append(f"P_c {e['P_centre_kernel']:.3f}, peak {e['P_centre_peak']:.3f}"
                              + (f" (reference peak {e['P_centre_peak_reference']:.3f})"
                                 if "P_centre_peak_reference" in e else ""))
+                if "centre" in e:
+                    c = e["centre"]
+                    other.append(f"half-peak region aspect {c['aspect']:.2f}, "
+                                 f"{c['major'] / c['spacing']:.0f}x{c['minor'] / c['spacing']:.0f} "
+                                 "spacings" + (" (open)" if c["open"] else "")
+                                 + (f" (reference aspect {e['centre_reference']['aspect']:.2f})"
+                                    if "centre_reference" in e else ""))
             if "sym" in e:
                 other.append(f"sym {e['sym']:.1e}")
             if case == "field_loop_2d" and r.get("emag_ratio") is not None:
