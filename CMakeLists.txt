@@ -45,6 +45,30 @@ execute_process(COMMAND git rev-parse --short=12 HEAD
   OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT VPMHD_GIT_REVISION)
   set(VPMHD_GIT_REVISION "unknown")
+else()
+  # Configure again when HEAD moves (a commit, a checkout), so the revision a binary reports is
+  # the one it was built from.
+  execute_process(COMMAND git rev-parse --git-path HEAD
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE _git_head
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  execute_process(COMMAND git symbolic-ref -q HEAD
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE _git_ref
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  set(_git_files "${_git_head}")
+  if(_git_ref)
+    execute_process(COMMAND git rev-parse --git-path "${_git_ref}"
+      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE _git_ref_file
+      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    list(APPEND _git_files "${_git_ref_file}")
+  endif()
+  foreach(_f IN LISTS _git_files)
+    if(NOT IS_ABSOLUTE "${_f}")
+      set(_f "${CMAKE_SOURCE_DIR}/${_f}")
+    endif()
+    if(EXISTS "${_f}")
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_f}")
+    endif()
+  endforeach()
 endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(VPMHD_COMPILER "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")

@@ -112,19 +112,24 @@ TEST_CASE("smoothing reproduces a uniform field and a mean field stays uniform w
       const std::string res = "Scene.resolution=" + std::to_string(dim == 2 ? 24 : 10);
       const std::string common[] = {"MHD.scheme=" + std::string(scheme), "Scene.dimension=" + std::to_string(dim), res,
                                     "MHD.B0=[0.3, -0.2, 0.1]"};
-      // (a) a disordered set: the normalised convolution of Eq. 20 returns a uniform B_d exactly.
+      // (a) a disordered set: the normalised convolution of Eq. 20 returns a uniform B_d exactly,
+      // with either weighting of MHD.vp_smoothing_weights.
       auto a = test::quiet_sim("uniform", {common[0], common[1], common[2], common[3], "Scene.perturbation=0.3"});
       a->initialise();
+      auto k = test::quiet_sim("uniform", {common[0], common[1], common[2], common[3], "Scene.perturbation=0.3",
+                                           "MHD.vp_smoothing_weights=kernel"});
+      k->initialise();
       // (b) a lattice moving through the periodic boundaries: A' changes by the same v x B0 dt on
       // every particle, so B stays B0 with no artefact where particles wrap around.
       auto b = test::quiet_sim("uniform", {common[0], common[1], common[2], common[3], "Scene.perturbation=0",
                                            "Scene.velocity=[0.7, -0.4, 0.25]", "TimeIntegration.max_steps=40"});
       b->initialise();
       while (b->step()) {}
-      const double wa = worst(*a), wb = worst(*b);
-      INFO(scheme << " " << dim << "D: max |B - B0| disordered at t=0 " << wa << ", moving lattice after 40 steps "
-                  << wb << " (t=" << b->time() << ")");
+      const double wa = worst(*a), wk = worst(*k), wb = worst(*b);
+      INFO(scheme << " " << dim << "D: max |B - B0| disordered at t=0 " << wa << " (kernel weights " << wk
+                  << "), moving lattice after 40 steps " << wb << " (t=" << b->time() << ")");
       CHECK(wa < 1e-14);  // a few ulps of |B0|
+      CHECK(wk < 1e-14);
       CHECK(wb < 1e-12);  // round-off accumulated over 40 steps
     }
 }

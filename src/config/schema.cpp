@@ -73,6 +73,9 @@ std::vector<ParamSpec> build() {
       integer("MHD.cg_iterations", "3", 0, 100, "constrained-gradient iterations per step"),
       real("MHD.cg_tolerance", "1e-3", 0, 1, "constrained-gradient convergence tolerance"),
       flag("MHD.vp_smoothing", "true", "smooth B_d = curl A by the kernel convolution of Eq. 19-20 (vp, ep)"),
+      text("MHD.vp_smoothing_weights", "volume",
+           "weights of the smoothing sum: volume (V_j W_ij) or kernel (W_ij alone, Eq. 20 as printed)",
+           {"volume", "kernel"}),
       reals("MHD.B0", "[]", -inf, inf, "mean field kept apart from A' for vp in periodic boxes; [] = scene default"),
 
       // ShearingBox

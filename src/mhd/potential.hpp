@@ -76,7 +76,7 @@ struct SmoothedPotential : FieldFaces {
   static void pass_self(Passes& P, const tasks::Pass&, int i) {
     Particles& p = P.p;
     double* ai = &p.aux[i * p.n_aux];
-    const double w = p.volume[i] * P.K.W(0.0, p.h[i]);
+    const double w = (P.cfg.vp_volume_weights ? p.volume[i] : 1.0) * P.K.W(0.0, p.h[i]);
     for (int d = 0; d < 3; ++d) ai[AUX_NUM + d] += w * ai[AUX_BD + d];
     ai[AUX_DEN] += w;
   }
@@ -87,13 +87,14 @@ struct SmoothedPotential : FieldFaces {
     const double r = std::sqrt(r2);
     double* ai = &p.aux[i * p.n_aux];
     double* aj = &p.aux[j * p.n_aux];
+    const bool vw = P.cfg.vp_volume_weights;
     if (r < p.h[i] && ui) {
-      const double w = p.volume[j] * P.K.W(r, p.h[i]);
+      const double w = (vw ? p.volume[j] : 1.0) * P.K.W(r, p.h[i]);
       for (int d = 0; d < 3; ++d) ai[AUX_NUM + d] += w * aj[AUX_BD + d];
       ai[AUX_DEN] += w;
     }
     if (r < p.h[j] && uj) {
-      const double w = p.volume[i] * P.K.W(r, p.h[j]);
+      const double w = (vw ? p.volume[i] : 1.0) * P.K.W(r, p.h[j]);
       for (int d = 0; d < 3; ++d) aj[AUX_NUM + d] += w * ai[AUX_BD + d];
       aj[AUX_DEN] += w;
     }
@@ -103,7 +104,9 @@ struct SmoothedPotential : FieldFaces {
     finish_smoothing<Dim>(P.p, P.cfg, static_cast<std::size_t>(i));
   }
 
-  // B = sum_j V_j B_d,j W_ij / sum_j V_j W_ij, then the pressure of the predicted state with it.
+  // B = sum_j V_j B_d,j W_ij / sum_j V_j W_ij (or, MHD.vp_smoothing_weights=kernel, the paper's
+  // V_i sum_j B_d,j W_ij = sum_j B_d,j W_ij / sum_j W_ij, since 1/V_i is the kernel sum), then the
+  // pressure of the predicted state with it.
   template <int Dim>
   static void finish_smoothing(Particles& p, const PhysicsConfig& cfg, std::size_t i) {
     double* a = &p.aux[i * p.n_aux];

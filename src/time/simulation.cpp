@@ -41,6 +41,7 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.cg_iterations = static_cast<int>(prm.get_int("MHD.cg_iterations"));
   c.cg_tolerance = prm.get_double("MHD.cg_tolerance");
   c.vp_smoothing = prm.get_bool("MHD.vp_smoothing");
+  c.vp_volume_weights = prm.get_string("MHD.vp_smoothing_weights") == "volume";
   return c;
 }
 
