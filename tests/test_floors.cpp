@@ -69,7 +69,7 @@ TEST_CASE("statistics.csv carries the floored and fallback counts and a floored 
   std::string header, line, last;
   std::getline(stats, header);
   while (std::getline(stats, line)) last = line;
-  CHECK_THAT(header, Catch::EndsWith("floored,fallbacks_total,dual_energy"));
+  CHECK_THAT(header, Catch::EndsWith("floored,fallbacks_total,dual_energy,divb_own_max,divb_own_mean"));
   auto column = [](const std::string& row, int k) {
     std::size_t at = 0;
     for (int c = 0; c < k; ++c) at = row.find(',', at) + 1;

@@ -216,3 +216,26 @@ TEST_CASE("2D and 3D vp agree on a thin periodic 3D slab", "[validation][vp]") {
   // truncation level; measured 0.029, bound 30% above it.
   CHECK(rel < 0.038);
 }
+
+TEST_CASE("the own-field divergence leaves out the psi jump and equals the step field without Dedner",
+          "[regression][vp]") {
+  auto run = [](const char* scheme, bool dedner) {
+    auto sim = test::quiet_sim("orszag_tang_2d", {"Scene.resolution=32", std::string("MHD.scheme=") + scheme,
+                                                  std::string("MHD.dedner=") + (dedner ? "true" : "false"),
+                                                  "TimeIntegration.max_steps=40"});
+    sim->initialise();
+    while (sim->step()) {}
+    return sim->totals();
+  };
+  for (const char* scheme : {"direct", "vp"}) {
+    const Totals off = run(scheme, false), on = run(scheme, true);
+    INFO(scheme << ": Dedner off: step's field mean " << off.divb_mean << ", own " << off.divb_own_mean
+                << "; Dedner on: step's " << on.divb_mean << " (max " << on.divb_max << "), own " << on.divb_own_mean
+                << " (max " << on.divb_own_max << ")");
+    // Without psi the two face fields are the same numbers, summed in the same order.
+    CHECK(off.divb_own_mean == off.divb_mean);
+    CHECK(off.divb_own_max == off.divb_max);
+    // With it, psi's jump moves the face field by a visible part of the divergence it answers.
+    CHECK(std::fabs(on.divb_own_mean - on.divb_mean) > 0.01 * on.divb_own_mean);
+  }
+}

@@ -58,6 +58,7 @@ struct Particles {
   std::vector<double> extra;                // n x n_extra scheme variables (A, or alpha/beta)
   std::vector<double> aux;                  // n x n_aux scheme scratch
   std::vector<double> divB;                 // (V div B)* of Eq. 14
+  std::vector<double> divB_own;             // the same sum of B's own face field (no psi jump)
   std::vector<double> gradpsi;              // n x 3, (V grad psi)* of Eq. 14
   std::vector<double> ch;                   // cleaning speed c_h,i
   std::vector<double> rate;                 // n x n_cons, d(cons)/dt at the last evaluation (Eq. 25-26)
@@ -102,6 +103,7 @@ struct Particles {
     f(extra, FieldInfo{"extra", n_extra, S | H, ""});
     f(aux, FieldInfo{"aux", n_aux, S | H, ""});
     f(divB, FieldInfo{"divB", 1, S, "DivergenceOfMagneticField"});
+    f(divB_own, FieldInfo{"divB_own", 1, S, ""});
     f(gradpsi, FieldInfo{"gradpsi", 3, S, ""});
     f(ch, FieldInfo{"ch", 1, S | H, ""});
     f(dt_want, FieldInfo{"dt_want", 1, S, ""});

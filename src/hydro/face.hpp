@@ -24,6 +24,7 @@ struct FaceFlux {
   double F[N_CONS_MAX] = {};  // lab-frame flux per unit area, conserved components
   double vsig = 0;            // pairwise signal speed
   double Bn = 0, psi = 0;     // Eq. 15 and 16 face values (MHD)
+  double Bn_own = 0;          // Eq. 15's mean of the two states without psi's jump: B's own
   double psiL = 0, psiR = 0;  // the particles' psi, carried by an MFV mass flux
   double ch = 0;
 };

@@ -71,7 +71,8 @@ void RunOutput::open_fresh(bool overwrite, const char* scheme) {
   if (stats_enabled_) {
     open_log(stats_, "statistics.csv", std::ios::trunc);
     stats_ << "step,time,dt,active,mass,momentum_x,momentum_y,momentum_z,e_kin,e_therm,e_mag,e_total,"
-              "divb_max,divb_mean,wall_ms,active_per_bin,floored,fallbacks_total,dual_energy\n";
+              "divb_max,divb_mean,wall_ms,active_per_bin,floored,fallbacks_total,dual_energy,divb_own_max,"
+              "divb_own_mean\n";
   }
   open_log(timesteps_, "timesteps.txt", std::ios::trunc);
   timesteps_ << "# vpmhd " << build::version << " timesteps log\n"
@@ -158,7 +159,8 @@ void RunOutput::step_row(long step, double time, double dt, const std::vector<lo
     stats_ << step << ',' << time << ',' << dt << ',' << active << ',' << t.mass << ',' << t.momentum[0] << ','
            << t.momentum[1] << ',' << t.momentum[2] << ',' << t.e_kin << ',' << t.e_therm << ',' << t.e_mag << ','
            << t.e_total() << ',' << t.divb_max << ',' << t.divb_mean << ',' << wall_ms << ',' << bins << ','
-           << t.floored << ',' << t.fallbacks << ',' << t.dual_energy << '\n';
+           << t.floored << ',' << t.fallbacks << ',' << t.dual_energy << ',' << t.divb_own_max << ','
+           << t.divb_own_mean << '\n';
   }
   timesteps_ << step << ' ' << time << ' ' << dt << ' ' << bmin << ' ' << bmax << ' ' << active << ' ' << wall_ms
              << '\n';

@@ -55,6 +55,7 @@ concept MhdScheme = requires(Particles& p, const Particles& cp, const PhysicsCon
   S::template field_at<Dim>(cp, cfg, i, w);
   { S::template magnetic_energy<Dim>(cp, cfg, i) } -> std::same_as<double>;
   { S::template divb_measure<Dim>(cp, cfg, i) } -> std::same_as<double>;
+  { S::template divb_own_measure<Dim>(cp, cfg, i) } -> std::same_as<double>;
   S::template export_extra<Dim>(cp, cfg, out);
 };
 

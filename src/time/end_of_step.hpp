@@ -30,7 +30,7 @@ EndOfStep collect_end_of_step(const Particles& p, const PhysicsConfig& cfg, long
   e.totals.fallbacks = fallbacks;
   for (std::size_t i = 0; i < p.n; ++i) e.ti_next = std::min(e.ti_next, p.ti_end[i]);
   const int nc = p.n_cons;
-  double v2max = 0, divsum = 0, e_all = 0;
+  double v2max = 0, divsum = 0, ownsum = 0, e_all = 0;
   Totals& t = e.totals;
   for (std::size_t i = 0; i < p.n; ++i) {
     if (p.ti_end[i] == e.ti_next) {
@@ -69,10 +69,14 @@ EndOfStep collect_end_of_step(const Particles& p, const PhysicsConfig& cfg, long
     const double dm = S::template divb_measure<Dim>(p, cfg, i);
     t.divb_max = std::max(t.divb_max, dm);
     divsum += dm;
+    const double dn = S::template divb_own_measure<Dim>(p, cfg, i);
+    t.divb_own_max = std::max(t.divb_own_max, dn);
+    ownsum += dn;
   }
   e.v_max = std::sqrt(v2max);
   t.e_therm = e_all - t.e_kin - t.e_mag;
   if (p.n) t.divb_mean = divsum / static_cast<double>(p.n);
+  if (p.n) t.divb_own_mean = ownsum / static_cast<double>(p.n);
   return e;
 }
 

@@ -25,7 +25,8 @@ struct Totals {
   double mass = 0;
   std::array<double, 3> momentum{0, 0, 0};
   double e_kin = 0, e_therm = 0, e_mag = 0;
-  double divb_max = 0, divb_mean = 0;  // of h |div B| / |B|
+  double divb_max = 0, divb_mean = 0;  // of h |div B| / |B|, the face field the step used
+  double divb_own_max = 0, divb_own_mean = 0;  // the same of B's own face field (without psi's jump)
   long floored = 0;                    // particles whose thermal energy sits on Hydro.u_floor
   long fallbacks = 0;                  // HLLC/HLLD -> HLL fallbacks of the run so far
   long dual_energy = 0;                // particles whose thermal energy came from the entropy at their last kick

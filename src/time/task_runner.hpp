@@ -148,6 +148,7 @@ struct TaskRunner {
       std::fill(&p.rate[i * nc], &p.rate[i * nc] + nc, 0.0);
       p.vsig[i] = 0;
       p.divB[i] = 0;
+      p.divB_own[i] = 0;
       for (int d = 0; d < 3; ++d) p.gradpsi[i * 3 + d] = 0;
     });
   }

@@ -53,6 +53,7 @@ struct FieldFaces : NoPasses {
       psiR = L_psi(p, j);
     }
     double Bn = 0.5 * (L.B[0] + R.B[0]);
+    out.Bn_own = Bn;
     double psi = 0.5 * (psiL + psiR);
     if (ch > 0 && cfg.dedner) {
       Bn += (psiL - psiR) / (2.0 * ch);
@@ -86,10 +87,12 @@ struct FieldFaces : NoPasses {
   static void face_sources(Particles& p, int i, int j, const double* A, double amag, const Face& f) {
     if (p.active(i)) {
       p.divB[i] += f.Bn * amag;
+      p.divB_own[i] += f.Bn_own * amag;
       for (int d = 0; d < Dim; ++d) p.gradpsi[i * 3 + d] += f.psi * A[d];
     }
     if (p.active(j)) {
       p.divB[j] -= f.Bn * amag;
+      p.divB_own[j] -= f.Bn_own * amag;
       for (int d = 0; d < Dim; ++d) p.gradpsi[j * 3 + d] -= f.psi * A[d];
     }
   }
@@ -138,12 +141,21 @@ struct FieldFaces : NoPasses {
   }
 
 
+  // h |div B| / |B| of the face field the step used (psi's jump included: what Powell's terms
+  // see), and of B's own face field (divb_own_measure), from the face sums of Eq. 14.
   template <int Dim>
   static double divb_measure(const Particles& p, const PhysicsConfig&, std::size_t i) {
+    return divb_of(p, i, p.divB[i]);
+  }
+  template <int Dim>
+  static double divb_own_measure(const Particles& p, const PhysicsConfig&, std::size_t i) {
+    return divb_of(p, i, p.divB_own[i]);
+  }
+  static double divb_of(const Particles& p, std::size_t i, double vdivb) {
     const double* q = &p.prim[i * p.n_prim];
     const double b = std::sqrt(q[W_BX] * q[W_BX] + q[W_BY] * q[W_BY] + q[W_BZ] * q[W_BZ]);
     if (!(b > 0)) return 0.0;
-    return p.h[i] * std::fabs(p.divB[i] / p.volume[i]) / b;
+    return p.h[i] * std::fabs(vdivb / p.volume[i]) / b;
   }
 };
 

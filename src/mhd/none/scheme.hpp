@@ -79,6 +79,10 @@ struct None : NoPasses {
     return 0.0;
   }
   template <int Dim>
+  static double divb_own_measure(const Particles&, const PhysicsConfig&, std::size_t) {
+    return 0.0;
+  }
+  template <int Dim>
   static void export_extra(const Particles&, const PhysicsConfig&, std::vector<io::Dataset>&) {}
 };
 
