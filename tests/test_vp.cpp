@@ -239,3 +239,37 @@ TEST_CASE("the own-field divergence leaves out the psi jump and equals the step 
     CHECK(std::fabs(on.divb_own_mean - on.divb_mean) > 0.01 * on.divb_own_mean);
   }
 }
+
+TEST_CASE("same-step slopes keep Orszag-Tang conservative and point-symmetric and move it a little",
+          "[regression][vp]") {
+  const int n = 32;
+  auto run = [&](bool same) {
+    auto sim = test::quiet_sim("orszag_tang_2d",
+                               {"Scene.resolution=32", "MHD.scheme=vp", "TimeIntegration.time_end=0.2",
+                                std::string("MHD.vp_same_step_slopes=") + (same ? "true" : "false")});
+    sim->initialise();
+    const Totals t0 = sim->totals();
+    while (sim->step()) {}
+    const auto ds = sim->export_datasets();
+    const auto& R = test::field(ds, "Density");
+    const auto& ID = test::field(ds, "ParticleIDs");
+    std::vector<double> rho(R.rows);  // by lattice index (IDs are 1 + ix + n iy)
+    for (std::size_t i = 0; i < R.rows; ++i) rho[static_cast<std::size_t>(ID.i[i] - 1)] = R.f[i];
+    return std::make_tuple(std::fabs(sim->totals().mass - t0.mass) / t0.mass, rho);
+  };
+  const auto [dm0, rho0] = run(false);
+  const auto [dm1, rho1] = run(true);
+  double sym = 0, diff = 0, norm = 0;
+  for (int k = 0; k < n * n; ++k) {
+    const int ix = k % n, iy = k / n, mk = (n - 1 - ix) + (n - 1 - iy) * n;
+    sym = std::max(sym, std::fabs(rho1[k] - rho1[mk]) / rho1[k]);
+    diff += std::fabs(rho1[k] - rho0[k]);
+    norm += rho0[k];
+  }
+  INFO("same-step slopes: mass change " << dm1 << ", point symmetry " << sym << ", mean |rho - default| / mean rho "
+                                        << diff / norm);
+  CHECK(dm1 < 1e-13);  // MFM: no mass flux
+  CHECK(sym < 1e-9);   // the new pass is as symmetric as the others: round-off only
+  CHECK(diff / norm > 1e-6);  // the slopes do change
+  CHECK(diff / norm < 0.01);  // by less than the scheme's own error at this resolution
+}

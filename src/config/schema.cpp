@@ -76,6 +76,8 @@ std::vector<ParamSpec> build() {
       text("MHD.vp_smoothing_weights", "volume",
            "weights of the smoothing sum: volume (V_j W_ij) or kernel (W_ij alone, Eq. 20 as printed)",
            {"volume", "kernel"}),
+      flag("MHD.vp_same_step_slopes", "false",
+           "reconstruct the smoothed B and its pressure with their own gradients, taken after the smoothing (vp, ep)"),
       reals("MHD.B0", "[]", -inf, inf, "mean field kept apart from A' for vp in periodic boxes; [] = scene default"),
 
       // ShearingBox

@@ -6,6 +6,7 @@
 // fluxes wait only for the smoothing of that cell and its neighbours.
 // A mean field B0 is kept apart from the periodic potentials (docs/vp.md), so neighbours seen
 // across a periodic boundary need no special case.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -29,7 +30,22 @@ struct SmoothedPotential : FieldFaces {
 
   static constexpr tasks::Pass smooth_pass{100,           "vp_smooth",        "smooth_ghost", "x h volume B_d",
                                            "aux(B sums)", "aux(B sums) prim", "prim(B P)"};
-  static std::vector<const tasks::Pass*> passes(const PhysicsConfig&) { return {&smooth_pass}; }
+  // With MHD.vp_same_step_slopes the smoothed B and the pressure it gives are reconstructed with
+  // their own Eq. 9 gradients, taken after the smoothing (the paper's Sec. 3.1, 3.3: each
+  // variable with the gradient of the current state); otherwise with the gradient pass's, which
+  // saw last step's smoothed B and the pressure computed with it.
+  static constexpr tasks::Pass slope_pass{102,
+                                          "vp_slopes",
+                                          "vp_slopes_ghost",
+                                          "x h omega prim(B P)",
+                                          "grad(B P) gmin gmax",
+                                          "grad(B P) T gmin gmax rmax",
+                                          "grad(B P)"};
+  static constexpr int slope_fields[4] = {W_P, W_BX, W_BY, W_BZ};
+  static std::vector<const tasks::Pass*> passes(const PhysicsConfig& cfg) {
+    if (cfg.vp_same_step_slopes) return {&smooth_pass, &slope_pass};
+    return {&smooth_pass};
+  }
 
   template <int Dim>
   static void load(Particles& p, const PhysicsConfig&, const InitialConditions& ic, std::size_t i, double V) {
@@ -73,7 +89,8 @@ struct SmoothedPotential : FieldFaces {
 
   // The smoothing sums of Eq. 19-20: the particle's own term, each neighbour pair, the ghost.
   template <int Dim, class Passes>
-  static void pass_self(Passes& P, const tasks::Pass&, int i) {
+  static void pass_self(Passes& P, const tasks::Pass& pass, int i) {
+    if (pass.id == slope_pass.id) return;  // q_i - q_i = 0
     Particles& p = P.p;
     double* ai = &p.aux[i * p.n_aux];
     const double w = (P.cfg.vp_volume_weights ? p.volume[i] : 1.0) * P.K.W(0.0, p.h[i]);
@@ -81,8 +98,9 @@ struct SmoothedPotential : FieldFaces {
     ai[AUX_DEN] += w;
   }
   template <int Dim, class Passes>
-  static inline void pass_pair(Passes& P, const tasks::Pass&, int i, int j, const double*, double r2, bool ui,
-                               bool uj) {
+  static inline void pass_pair(Passes& P, const tasks::Pass& pass, int i, int j, const double* dx, double r2,
+                               bool ui, bool uj) {
+    if (pass.id == slope_pass.id) return slope_pair<Dim>(P, i, j, dx, r2, ui, uj);
     Particles& p = P.p;
     const double r = std::sqrt(r2);
     double* ai = &p.aux[i * p.n_aux];
@@ -100,8 +118,72 @@ struct SmoothedPotential : FieldFaces {
     }
   }
   template <int Dim, class Passes>
-  static void pass_ghost(Passes& P, const tasks::Pass&, int i) {
+  static void pass_ghost(Passes& P, const tasks::Pass& pass, int i) {
+    if (pass.id == slope_pass.id) return finish_slopes<Dim>(P.p, P.cfg, i);
     finish_smoothing<Dim>(P.p, P.cfg, static_cast<std::size_t>(i));
+    if (P.cfg.vp_same_step_slopes) start_slopes(P.p, i);
+  }
+
+  // The Eq. 9 moments of the new B and P, as the gradient pass takes them (psi_j(x_i) =
+  // W(r, h_i) / omega_i, the matrix T = E^-1 it already inverted), and their neighbour extrema.
+  static void start_slopes(Particles& p, int i) {
+    const int ng = p.n_grad, np = p.n_prim;
+    for (int f : slope_fields) {
+      std::fill(&p.grad[(i * ng + f) * 3], &p.grad[(i * ng + f) * 3] + 3, 0.0);
+      p.gmin[i * np + f] = p.gmax[i * np + f] = p.prim[i * np + f];
+    }
+  }
+  template <int Dim, class Passes>
+  static inline void slope_pair(Passes& P, int i, int j, const double* dx, double r2, bool ui, bool uj) {
+    Particles& p = P.p;
+    const double r = std::sqrt(r2);
+    const int ng = p.n_grad, np = p.n_prim;
+    const double* qi = &p.prim[i * np];
+    const double* qj = &p.prim[j * np];
+    if (ui) {
+      const double psi = r < p.h[i] ? P.K.W(r, p.h[i]) / p.omega[i] : 0.0;
+      for (int f : slope_fields) {
+        p.gmin[i * np + f] = std::min(p.gmin[i * np + f], qj[f]);
+        p.gmax[i * np + f] = std::max(p.gmax[i * np + f], qj[f]);
+        const double dq = (qj[f] - qi[f]) * psi;
+        for (int d = 0; d < Dim; ++d) p.grad[(i * ng + f) * 3 + d] += dq * dx[d];
+      }
+    }
+    if (uj) {
+      const double psi = r < p.h[j] ? P.K.W(r, p.h[j]) / p.omega[j] : 0.0;
+      for (int f : slope_fields) {
+        p.gmin[j * np + f] = std::min(p.gmin[j * np + f], qi[f]);
+        p.gmax[j * np + f] = std::max(p.gmax[j * np + f], qi[f]);
+        const double dq = (qi[f] - qj[f]) * psi;
+        for (int d = 0; d < Dim; ++d) p.grad[(j * ng + f) * 3 + d] -= dq * dx[d];
+      }
+    }
+  }
+  // Gradient = T * moments, then the slope limiter of the gradient pass (Hopkins 2015, Sec. 2.4).
+  template <int Dim>
+  static void finish_slopes(Particles& p, const PhysicsConfig& cfg, int i) {
+    const int ng = p.n_grad, np = p.n_prim;
+    const double* T = &p.T[i * 9];
+    const bool ok = p.cond[i] < 1e300;  // the gradient pass inverted E
+    const double reach = 0.5 * p.rmax[i];
+    for (int f : slope_fields) {
+      double* g = &p.grad[(i * ng + f) * 3];
+      double out[3] = {0, 0, 0};
+      if (ok)
+        for (int r = 0; r < Dim; ++r)
+          for (int s = 0; s < Dim; ++s) out[r] += T[3 * r + s] * g[s];
+      double gn = 0;
+      for (int d = 0; d < 3; ++d) {
+        g[d] = out[d];
+        gn += out[d] * out[d];
+      }
+      const double dq = std::sqrt(gn) * reach;
+      if (cfg.beta <= 0 || !(dq > 0)) continue;
+      const double q = p.prim[i * np + f];
+      const double room = std::min(p.gmax[i * np + f] - q, q - p.gmin[i * np + f]);
+      const double alpha = std::clamp(cfg.beta * room / dq, 0.0, 1.0);
+      for (int d = 0; d < Dim; ++d) g[d] *= alpha;
+    }
   }
 
   // B = sum_j V_j B_d,j W_ij / sum_j V_j W_ij (or, MHD.vp_smoothing_weights=kernel, the paper's

@@ -42,6 +42,7 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.cg_tolerance = prm.get_double("MHD.cg_tolerance");
   c.vp_smoothing = prm.get_bool("MHD.vp_smoothing");
   c.vp_volume_weights = prm.get_string("MHD.vp_smoothing_weights") == "volume";
+  c.vp_same_step_slopes = prm.get_bool("MHD.vp_same_step_slopes");
   return c;
 }
 
