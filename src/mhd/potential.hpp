@@ -135,28 +135,23 @@ struct SmoothedPotential : FieldFaces {
   }
   template <int Dim, class Passes>
   static inline void slope_pair(Passes& P, int i, int j, const double* dx, double r2, bool ui, bool uj) {
-    Particles& p = P.p;
     const double r = std::sqrt(r2);
+    if (ui) slope_side<Dim>(P, i, j, dx, r, 1.0);
+    if (uj) slope_side<Dim>(P, j, i, dx, r, -1.0);
+  }
+  // One side of a pair: k's moments and extrema from its neighbour o (dx points from i to j).
+  template <int Dim, class Passes>
+  static inline void slope_side(Passes& P, int k, int o, const double* dx, double r, double sign) {
+    Particles& p = P.p;
     const int ng = p.n_grad, np = p.n_prim;
-    const double* qi = &p.prim[i * np];
-    const double* qj = &p.prim[j * np];
-    if (ui) {
-      const double psi = r < p.h[i] ? P.K.W(r, p.h[i]) / p.omega[i] : 0.0;
-      for (int f : slope_fields) {
-        p.gmin[i * np + f] = std::min(p.gmin[i * np + f], qj[f]);
-        p.gmax[i * np + f] = std::max(p.gmax[i * np + f], qj[f]);
-        const double dq = (qj[f] - qi[f]) * psi;
-        for (int d = 0; d < Dim; ++d) p.grad[(i * ng + f) * 3 + d] += dq * dx[d];
-      }
-    }
-    if (uj) {
-      const double psi = r < p.h[j] ? P.K.W(r, p.h[j]) / p.omega[j] : 0.0;
-      for (int f : slope_fields) {
-        p.gmin[j * np + f] = std::min(p.gmin[j * np + f], qi[f]);
-        p.gmax[j * np + f] = std::max(p.gmax[j * np + f], qi[f]);
-        const double dq = (qi[f] - qj[f]) * psi;
-        for (int d = 0; d < Dim; ++d) p.grad[(j * ng + f) * 3 + d] -= dq * dx[d];
-      }
+    const double* qk = &p.prim[k * np];
+    const double* qo = &p.prim[o * np];
+    const double psi = r < p.h[k] ? P.K.W(r, p.h[k]) / p.omega[k] : 0.0;
+    for (int f : slope_fields) {
+      p.gmin[k * np + f] = std::min(p.gmin[k * np + f], qo[f]);
+      p.gmax[k * np + f] = std::max(p.gmax[k * np + f], qo[f]);
+      const double dq = (qo[f] - qk[f]) * psi * sign;
+      for (int d = 0; d < Dim; ++d) p.grad[(k * ng + f) * 3 + d] += dq * dx[d];
     }
   }
   // Gradient = T * moments, then the slope limiter of the gradient pass (Hopkins 2015, Sec. 2.4).
