@@ -676,6 +676,12 @@ def check(path):
             for k in ev:
                 if not finite(e.get(k)):
                     problems.append(f"{rid} t={tk}: {k} = {e.get(k)!r}")
+            if r["scene"] == "orszag_tang_2d":
+                for part in ("centre", "centre_reference") if ref_key is not None else ("centre",):
+                    c = e.get(part) or {}
+                    for k in ("peak", "aspect", "major", "minor", "spacing"):
+                        if not finite(c.get(k)):
+                            problems.append(f"{rid} t={tk}: {part}.{k} = {c.get(k)!r}")
     for key in ("pareto", "stability"):
         if not data.get(key):
             problems.append(f"{path}: no {key!r} section, or an empty one")
