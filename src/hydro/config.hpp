@@ -28,8 +28,8 @@ struct PhysicsConfig {
   int cg_iterations = 3;
   double cg_tolerance = 1e-3;
   bool vp_smoothing = true;
-  bool vp_volume_weights = true;
-  bool vp_same_step_slopes = false;  // MHD.vp_same_step_slopes  // MHD.vp_smoothing_weights: volume (V_j W_ij) or kernel (W_ij)
+  bool vp_volume_weights = true;     // MHD.vp_smoothing_weights: volume (V_j W_ij) or kernel (W_ij)
+  bool vp_same_step_slopes = false;  // MHD.vp_same_step_slopes
   double B0[3] = {0, 0, 0};  // mean field kept apart from the periodic potential (vp/ep)
   ShearingBox shear;         // the scene's shearing box, off elsewhere
 };
