@@ -18,6 +18,7 @@
 #include "geometry/walk.hpp"
 #include "hydro/config.hpp"
 #include "hydro/face.hpp"
+#include "hydro/slopes.hpp"
 #include "kernels/kernels.hpp"
 
 namespace vpmhd {
@@ -242,14 +243,7 @@ struct Passes {
     p.flags[i] = static_cast<std::uint8_t>((p.flags[i] & ~1u) | ((!ok || cond > cfg.cond_max) ? 1u : 0u));
     const int ng = p.n_grad;
     const double* T = &p.T[i * 9];
-    for (int f = 0; f < ng; ++f) {
-      double* g = &p.grad[(i * ng + f) * 3];
-      double out[3] = {0, 0, 0};
-      if (ok)
-        for (int r = 0; r < Dim; ++r)
-          for (int s = 0; s < Dim; ++s) out[r] += T[3 * r + s] * g[s];
-      for (int d = 0; d < 3; ++d) g[d] = out[d];
-    }
+    for (int f = 0; f < ng; ++f) apply_gradient_matrix<Dim>(T, ok, &p.grad[(i * ng + f) * 3]);
     limit_gradients(i);
   }
   void limit_gradients(int i) {
@@ -257,18 +251,9 @@ struct Passes {
     const int ng = p.n_grad;
     const double reach = 0.5 * p.rmax[i];
     // Only the reconstructed primitives: potentials' gradients define B and stay unlimited.
-    for (int f = 0; f < p.n_prim; ++f) {
-      double* g = &p.grad[(i * ng + f) * 3];
-      double gn = 0;
-      for (int d = 0; d < Dim; ++d) gn += g[d] * g[d];
-      gn = std::sqrt(gn);
-      const double dq = gn * reach;
-      if (!(dq > 0)) continue;
-      const double q = gval(i, f);
-      const double room = std::min(p.gmax[i * p.n_prim + f] - q, q - p.gmin[i * p.n_prim + f]);
-      const double alpha = std::clamp(cfg.beta * room / dq, 0.0, 1.0);
-      for (int d = 0; d < Dim; ++d) g[d] *= alpha;
-    }
+    for (int f = 0; f < p.n_prim; ++f)
+      limit_slope<Dim>(&p.grad[(i * ng + f) * 3], gval(i, f), p.gmin[i * p.n_prim + f], p.gmax[i * p.n_prim + f],
+                       reach, cfg.beta);
   }
 
   // ---------------------------------------------------------------- fluxes (Eq. 10, 26)

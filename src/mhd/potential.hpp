@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hydro/dual_energy.hpp"
+#include "hydro/slopes.hpp"
 #include "mhd/direct/scheme.hpp"
 #include "tasks/task_types.hpp"
 
@@ -154,30 +155,16 @@ struct SmoothedPotential : FieldFaces {
       for (int d = 0; d < Dim; ++d) p.grad[(k * ng + f) * 3 + d] += dq * dx[d];
     }
   }
-  // Gradient = T * moments, then the slope limiter of the gradient pass (Hopkins 2015, Sec. 2.4).
+  // Gradient = T * moments, then the slope limiter of the gradient pass (src/hydro/slopes.hpp).
   template <int Dim>
   static void finish_slopes(Particles& p, const PhysicsConfig& cfg, int i) {
     const int ng = p.n_grad, np = p.n_prim;
-    const double* T = &p.T[i * 9];
     const bool ok = p.cond[i] < 1e300;  // the gradient pass inverted E
-    const double reach = 0.5 * p.rmax[i];
     for (int f : slope_fields) {
       double* g = &p.grad[(i * ng + f) * 3];
-      double out[3] = {0, 0, 0};
-      if (ok)
-        for (int r = 0; r < Dim; ++r)
-          for (int s = 0; s < Dim; ++s) out[r] += T[3 * r + s] * g[s];
-      double gn = 0;
-      for (int d = 0; d < 3; ++d) {
-        g[d] = out[d];
-        gn += out[d] * out[d];
-      }
-      const double dq = std::sqrt(gn) * reach;
-      if (cfg.beta <= 0 || !(dq > 0)) continue;
-      const double q = p.prim[i * np + f];
-      const double room = std::min(p.gmax[i * np + f] - q, q - p.gmin[i * np + f]);
-      const double alpha = std::clamp(cfg.beta * room / dq, 0.0, 1.0);
-      for (int d = 0; d < Dim; ++d) g[d] *= alpha;
+      apply_gradient_matrix<Dim>(&p.T[i * 9], ok, g);
+      if (cfg.beta > 0)
+        limit_slope<Dim>(g, p.prim[i * np + f], p.gmin[i * np + f], p.gmax[i * np + f], 0.5 * p.rmax[i], cfg.beta);
     }
   }
 
