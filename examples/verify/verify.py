@@ -323,6 +323,16 @@ def load_reference(path):
     return _REF_CACHE[path]
 
 
+_CENTRE_CACHE = {}
+
+
+def reference_centre(path):
+    """The mesh reference's centre (examples/common/centre.py), once per file."""
+    if path not in _CENTRE_CACHE:
+        _CENTRE_CACHE[path] = ot_centre.mesh_centre(load_reference(path))[0]
+    return dict(_CENTRE_CACHE[path])
+
+
 def bilinear_periodic(field, Lx, Ly, px, py):
     """Cell-centred field (ny, nx) on a periodic (0,Lx)x(0,Ly) grid, at points (px, py)."""
     ny, nx = field.shape
@@ -590,11 +600,8 @@ def analyse(run, out, refs):
         if run["scene"] == "orszag_tang_2d":
             ent["P_centre_kernel"], ent["P_centre_peak"] = centre_pressure(s)
             if ref_key is not None and refs.get(ref_key):
-                ref = load_reference(refs[ref_key])
-                X, Y = np.meshgrid(ref["x"], ref["y"])
-                near = np.hypot(X - 0.5, Y - 0.5) < 0.02
-                ent["P_centre_peak_reference"] = float(np.max(ref["P"][near]))
-                ent["centre_reference"] = ot_centre.mesh_centre(ref)[0]
+                ent["centre_reference"] = reference_centre(refs[ref_key])
+                ent["P_centre_peak_reference"] = ent["centre_reference"]["peak"]
             ent["centre"] = ot_centre.particle_centre(s)[0]
         if centre is not None:
             ent["sym"] = symmetry_error(s, centre)
