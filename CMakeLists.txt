@@ -18,7 +18,10 @@ find_package(TBB REQUIRED)
 find_package(yaml-cpp REQUIRED)
 set(HDF5_PREFER_PARALLEL TRUE)
 find_package(HDF5 REQUIRED COMPONENTS C)
-find_package(MPI COMPONENTS C)
+find_package(MPI REQUIRED COMPONENTS C)
+# METIS (Debian libmetis-dev) partitions the cell graph over ranks.
+find_library(METIS_LIBRARY metis REQUIRED)
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 if(VPMHD_NATIVE)
@@ -86,10 +89,10 @@ add_library(vpmhd_core STATIC ${VPMHD_SOURCES})
 target_include_directories(vpmhd_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}
   ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(vpmhd_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(vpmhd_core PUBLIC TBB::tbb yaml-cpp ${HDF5_C_LIBRARIES})
-if(MPI_C_FOUND)
-  target_link_libraries(vpmhd_core PUBLIC MPI::MPI_C)
-endif()
+target_link_libraries(vpmhd_core PUBLIC TBB::tbb yaml-cpp ${HDF5_C_LIBRARIES} MPI::MPI_C ${METIS_LIBRARY})
+target_include_directories(vpmhd_core SYSTEM PRIVATE ${METIS_INCLUDE_DIR})
+# The C API only: Open MPI's deprecated C++ bindings would need their own library.
+target_compile_definitions(vpmhd_core PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 
 add_executable(vpmhd src/app/main.cpp)
 target_link_libraries(vpmhd PRIVATE vpmhd_core)

@@ -18,10 +18,19 @@ std::int64_t now_ns() {
 }
 
 struct TaskGraph::Flow {
+  using msg = tbb::flow::continue_msg;
+  using node_t = tbb::flow::continue_node<msg>;
   tbb::flow::graph g;
-  tbb::flow::broadcast_node<tbb::flow::continue_msg> start{g};
-  std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> nodes;
+  tbb::flow::broadcast_node<msg> start{g};
+  std::vector<std::unique_ptr<node_t>> nodes;
+  // An asynchronous task is two nodes: the one its predecessors count down starts it, and
+  // whoever completes it puts a message into the second, which has no predecessors of its own
+  // (so it fires on that message) and carries the successors. The graph's wait is reserved in
+  // between, so wait_for_all() returns only after every completion.
+  std::vector<std::unique_ptr<node_t>> done_nodes;
+  std::vector<node_t*> out;  // what a task's successors hang on
   const std::function<void(const Task&)>* body = nullptr;
+  const AsyncBody* async = nullptr;
   bool record = false;
   std::vector<TaskRecord>* records = nullptr;
   std::mutex mutex;
@@ -42,7 +51,7 @@ void TaskGraph::finalise() {
 }
 
 void TaskGraph::run(const std::function<void(const Task&)>& body, bool serial, bool record,
-                    std::vector<TaskRecord>* records) {
+                    std::vector<TaskRecord>* records, const AsyncBody* async) {
   if (serial) {
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
       const std::int64_t t0 = record ? now_ns() : 0;
@@ -69,46 +78,75 @@ void TaskGraph::run(const std::function<void(const Task&)>& body, bool serial, b
     flow_ = std::make_unique<Flow>();
     Flow* f = flow_.get();
     f->nodes.reserve(tasks_.size());
+    f->done_nodes.resize(tasks_.size());
+    f->out.resize(tasks_.size());
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
       const int id = static_cast<int>(k);
-      f->nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
-          f->g, [this, f, id](const tbb::flow::continue_msg&) {
-            if (!f->record) {
-              (*f->body)(tasks_[id]);
-              return;
-            }
-            const std::int64_t t0 = now_ns();
-            (*f->body)(tasks_[id]);
-            const std::int64_t t1 = now_ns();
-            const int thread = tbb::this_task_arena::current_thread_index();
-            std::lock_guard<std::mutex> lock(f->mutex);
-            f->records->push_back({id, thread, t0, t1});
-          }));
+      const bool is_async = async && tasks_[k].type.shape == Shape::recv;
+      f->nodes.push_back(std::make_unique<Flow::node_t>(f->g, [this, f, id, is_async](const Flow::msg&) {
+        if (is_async) return start_async(f, id);
+        if (!f->record) {
+          (*f->body)(tasks_[id]);
+          return;
+        }
+        const std::int64_t t0 = now_ns();
+        (*f->body)(tasks_[id]);
+        const std::int64_t t1 = now_ns();
+        const int thread = tbb::this_task_arena::current_thread_index();
+        std::lock_guard<std::mutex> lock(f->mutex);
+        f->records->push_back({id, thread, t0, t1});
+      }));
+      f->out[k] = f->nodes.back().get();
+      if (!is_async) continue;
+      f->done_nodes[k] = std::make_unique<Flow::node_t>(f->g, [](const Flow::msg&) {});
+      f->out[k] = f->done_nodes[k].get();
     }
     std::vector<char> has_pred(tasks_.size(), 0);
     for (auto [a, b] : edges_) {
-      tbb::flow::make_edge(*f->nodes[a], *f->nodes[b]);
+      tbb::flow::make_edge(*f->out[a], *f->nodes[b]);
       has_pred[b] = 1;
     }
     for (std::size_t k = 0; k < tasks_.size(); ++k)
       if (!has_pred[k]) tbb::flow::make_edge(f->start, *f->nodes[k]);
   }
   flow_->body = &body;
+  flow_->async = async;
   flow_->record = record;
   flow_->records = records;
   flow_->start.try_put(tbb::flow::continue_msg());
   flow_->g.wait_for_all();
 }
 
-GraphBuilder::GraphBuilder(TaskGraph& g, const Cells& cs, std::vector<char> active) : g_(g), cs_(cs) {
+void TaskGraph::start_async(Flow* f, int id) {
+  f->g.reserve_wait();
+  const std::int64_t t0 = f->record ? now_ns() : 0;
+  const int thread = tbb::this_task_arena::current_thread_index();
+  (*f->async)(tasks_[id], [f, id, t0, thread] {
+    if (f->record) {
+      const std::int64_t t1 = now_ns();
+      std::lock_guard<std::mutex> lock(f->mutex);
+      f->records->push_back({id, thread, t0, t1});
+    }
+    f->done_nodes[id]->try_put(Flow::msg());
+    f->g.release_wait();
+  });
+}
+
+GraphBuilder::GraphBuilder(TaskGraph& g, const Cells& cs, std::vector<char> active, std::vector<char> local,
+                           const std::vector<std::vector<int>>* dests)
+    : g_(g), cs_(cs), dests_(dests) {
   const int ntop = cs.n_top;
-  active_ = std::move(active);
-  if (active_.empty()) active_.assign(ntop, 1);
+  has_active_ = std::move(active);
+  if (has_active_.empty()) has_active_.assign(ntop, 1);
   for (int c = 0; c < ntop; ++c)
-    if (cs.cells[c].count == 0) active_[c] = 0;
+    if (cs.cells[c].count == 0) has_active_[c] = 0;
+  local_ = std::move(local);
+  if (local_.empty()) local_.assign(ntop, 1);
+  active_.assign(ntop, 0);
+  for (int c = 0; c < ntop; ++c) active_[c] = has_active_[c] && local_[c];
   needed_ = active_;
   for (const auto& pr : cs.pairs)
-    if (active_[pr.ci] || active_[pr.cj]) needed_[pr.ci] = needed_[pr.cj] = 1;
+    if (runs(pr)) needed_[pr.ci] = needed_[pr.cj] = 1;
 
   // Pairs ordered by offset class then by the parity of ci along the offset's leading axis:
   // pairs of one colour share no cell, so the conflict chains stay short.
@@ -129,6 +167,12 @@ GraphBuilder::GraphBuilder(TaskGraph& g, const Cells& cs, std::vector<char> acti
     if (pa.offset_class != pb.offset_class) return pa.offset_class < pb.offset_class;
     return colour(pa) < colour(pb);
   });
+}
+
+// A pair runs here when both cells hold particles, one of them is active and one is this rank's.
+bool GraphBuilder::runs(const CellPair& pr) const {
+  if (cs_.cells[pr.ci].count == 0 || cs_.cells[pr.cj].count == 0) return false;
+  return (has_active_[pr.ci] || has_active_[pr.cj]) && (local_[pr.ci] || local_[pr.cj]);
 }
 
 std::vector<int> GraphBuilder::per_cell(std::initializer_list<Shape> shapes, const std::vector<char>& which,
@@ -161,8 +205,7 @@ std::vector<int> GraphBuilder::neighbour_pass(const Pass& pass, const std::vecto
   }
   for (int k : order_) {
     const auto& pr = cs_.pairs[k];
-    if (count_of(pr.ci) == 0 || count_of(pr.cj) == 0) continue;
-    if (!active_[pr.ci] && !active_[pr.cj]) continue;
+    if (!runs(pr)) continue;
     const int t = g_.add({{Shape::pair, &pass}, pr.ci, pr.cj, k, 0, count_of(pr.ci) + count_of(pr.cj)});
     chain(pr.ci, t);
     if (pr.cj != pr.ci) chain(pr.cj, t);
@@ -176,7 +219,8 @@ std::vector<int> GraphBuilder::neighbour_pass(const Pass& pass, const std::vecto
   return last;
 }
 
-std::vector<int> GraphBuilder::ghost(const Pass& pass, const std::vector<int>& last, const std::vector<int>& idle) {
+std::vector<int> GraphBuilder::ghost(const Pass& pass, const std::vector<int>& last, const std::vector<int>& idle,
+                                     int slot) {
   std::vector<int> out(cs_.n_top, -1);
   for (int c = 0; c < cs_.n_top; ++c) {
     if (!active_[c]) {
@@ -185,6 +229,20 @@ std::vector<int> GraphBuilder::ghost(const Pass& pass, const std::vector<int>& l
     }
     out[c] = g_.add({{Shape::ghost, &pass}, c, -1, -1, 0, cs_.cells[c].count});
     g_.edge(last[c], out[c]);
+    if (dests_ && !(*dests_)[c].empty()) {
+      // The next pass of this cell starts after its send, so that whatever waits on this rank
+      // for another's cells has already given them this one's.
+      const int s = g_.add({{Shape::send, &pass}, c, -1, -1, 0, cs_.cells[c].count, slot});
+      g_.edge(out[c], s);
+      out[c] = s;
+    }
+  }
+  // Receives after every send of the pass: run in index order no rank waits before it has sent.
+  for (int c = 0; c < cs_.n_top; ++c) {
+    if (local_[c] || !has_active_[c] || !needed_[c]) continue;
+    const int r = g_.add({{Shape::recv, &pass}, c, -1, -1, 0, cs_.cells[c].count, slot});
+    g_.edge(last[c], r);
+    out[c] = r;
   }
   return out;
 }

@@ -24,6 +24,7 @@ struct Task {
   int pair = -1;         // index into Cells::pairs for pair tasks
   int depth = 0;
   int count = 0;  // particles touched
+  int slot = -1;  // send and recv: which ghost's state (0 density, 1 gradient, 2... scheme passes)
 };
 
 struct TaskRecord {  // one executed task, for the dumps
@@ -49,20 +50,31 @@ class TaskGraph {
   // Run every task once: through the oneTBB flow graph, or one after another in index order
   // (a topological order) when `serial` is set. With `record`, each task's thread and
   // start/end times are appended to `records` (thread-safe).
-  void run(const std::function<void(const Task&)>& body, bool serial, bool record, std::vector<TaskRecord>* records);
+  // recv tasks (Shape::recv) are asynchronous when `async` is given: async(task, done) starts
+  // them and returns; whoever completes them calls done() (from any thread), and their
+  // successors run after that. Serially, and without `async`, body() runs them to completion.
+  using Done = std::function<void()>;
+  using AsyncBody = std::function<void(const Task&, Done)>;
+  void run(const std::function<void(const Task&)>& body, bool serial, bool record, std::vector<TaskRecord>* records,
+           const AsyncBody* async = nullptr);
 
  private:
   struct Flow;
+  void start_async(Flow* f, int id);
   std::vector<Task> tasks_;
   std::vector<std::pair<int, int>> edges_;
   std::unique_ptr<Flow> flow_;
 };
 
 // Building blocks of a recipe over the top cells of `cells`. `active` flags the cells that hold
-// particles whose step ends now; `needed` those that take part (active ones and their neighbours).
+// particles whose step ends now; with ranks, `local` the cells this rank owns and `dests` per
+// own cell the ranks holding a copy (empty lists: one rank). `active()` is then the own active
+// cells (they get self, ghost and per-cell tasks), the pairs those touching an own cell, and
+// `needed()` every cell a task reads (own and foreign ones, drifted here).
 class GraphBuilder {
  public:
-  GraphBuilder(TaskGraph& g, const Cells& cells, std::vector<char> active);
+  GraphBuilder(TaskGraph& g, const Cells& cells, std::vector<char> active, std::vector<char> local = {},
+               const std::vector<std::vector<int>>* dests = nullptr);
   const std::vector<char>& active() const { return active_; }
   const std::vector<char>& needed() const { return needed_; }
   // Per flagged cell, one task of each shape in turn, each after the one before (the first after
@@ -73,12 +85,16 @@ class GraphBuilder {
   // cell, the last task of its chain (its entry where it has none).
   std::vector<int> neighbour_pass(const Pass& pass, const std::vector<int>& entry);
   // The pass's ghost on active cells; a needed but inactive cell keeps `idle[c]` as its entry.
-  std::vector<int> ghost(const Pass& pass, const std::vector<int>& last, const std::vector<int>& idle);
+  // With ranks, an own cell that others hold sends its state after the ghost, and a foreign
+  // active cell receives it after this rank's tasks on it (`slot` names the exchange).
+  std::vector<int> ghost(const Pass& pass, const std::vector<int>& last, const std::vector<int>& idle, int slot);
 
  private:
+  bool runs(const CellPair& pr) const;
   TaskGraph& g_;
   const Cells& cs_;
-  std::vector<char> active_, needed_;
+  std::vector<char> has_active_, local_, active_, needed_;
+  const std::vector<std::vector<int>>* dests_ = nullptr;
   std::vector<int> order_;  // pairs by offset class, then by colour
 };
 

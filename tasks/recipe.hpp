@@ -15,7 +15,9 @@ namespace vpmhd::tasks {
 // `scheme_passes` are inserted between gradient_ghost and the fluxes in the order given. Only
 // cells flagged in `active` (an empty list means all) get self, ghost and kick tasks; their
 // neighbours are drifted and take part in the pairs.
+// With ranks, `local` and `dests` are those of GraphBuilder.
 std::unique_ptr<TaskGraph> step_graph(const Cells& cells, const std::vector<const Pass*>& scheme_passes,
-                                      const std::vector<char>& active = {});
+                                      const std::vector<char>& active = {}, const std::vector<char>& local = {},
+                                      const std::vector<std::vector<int>>* dests = nullptr);
 
 }  // namespace vpmhd::tasks

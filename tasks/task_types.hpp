@@ -10,7 +10,9 @@
 
 namespace vpmhd::tasks {
 
-enum class Shape : std::uint8_t { drift, self, pair, ghost, end_flux, kick, timestep, count };
+// send and recv carry a cell's state after a ghost to and from the ranks that hold it as a
+// foreign cell (src/parallel/step_exchange.hpp).
+enum class Shape : std::uint8_t { drift, self, pair, ghost, end_flux, kick, timestep, send, recv, count };
 
 struct Pass {
   int id;                                      // unique per pass; hydro's below 100, a scheme's from 100
@@ -38,6 +40,8 @@ inline constexpr ShapeInfo shape_info[] = {
     {"end_flux", "dcons divB gradpsi prim", "dcons"},
     {"kick", "cons dcons", "cons v"},
     {"timestep", "volume vsig ch", "bin dt"},
+    {"send", "every field but x", ""},
+    {"recv", "", "every field but x, tree hmax"},
 };
 
 // The name in task dumps: density_self, gradient_ghost, vp_smooth_pair, kick, ...

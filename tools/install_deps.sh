@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Install the Debian 12 packages vpmhd needs, only those that are missing.
 set -euo pipefail
-pkgs=(cmake g++ make pkg-config libtbb-dev libyaml-cpp-dev libhdf5-openmpi-dev libopenmpi-dev openmpi-bin
+pkgs=(cmake g++ make pkg-config libtbb-dev libyaml-cpp-dev libhdf5-openmpi-dev libopenmpi-dev openmpi-bin libmetis-dev
       catch2 python3-numpy python3-h5py python3-matplotlib python3-scipy python3-yt)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -92,12 +92,7 @@ std::vector<std::uint32_t> sort_into_cells(Cells& cs, const Particles& p, int di
   std::vector<int> cell_of(p.n);
   std::vector<int> counts(cs.n_top, 0);
   for (std::size_t i = 0; i < p.n; ++i) {
-    std::array<int, 3> c{0, 0, 0};
-    for (int d = 0; d < dim; ++d) {
-      int k = static_cast<int>(std::floor(p.x[d][i] / cs.width[d]));
-      c[d] = std::clamp(k, 0, cs.n[d] - 1);
-    }
-    cell_of[i] = cs.top_index(c);
+    cell_of[i] = top_cell_of(cs, p, i, dim);
     counts[cell_of[i]]++;
   }
   std::vector<int> start(cs.n_top + 1, 0);
@@ -160,9 +155,25 @@ void build_pairs(Cells& cs, const Box& box) {
 
 }  // namespace
 
-Cells build_cells(Particles& p, const Box& box, double reach, int target, int split_size) {
+int top_cell_of(const Cells& cs, const Particles& p, std::size_t i, int dim) {
+  std::array<int, 3> c{0, 0, 0};
+  for (int d = 0; d < dim; ++d) {
+    const int k = static_cast<int>(std::floor(p.x[d][i] / cs.width[d]));
+    c[d] = std::clamp(k, 0, cs.n[d] - 1);
+  }
+  return cs.top_index(c);
+}
+
+Cells cell_grid(const Box& box, std::size_t n_grid, double reach, int target) {
   Cells cs;
-  choose_grid(cs, box, p.n, reach, target);
+  choose_grid(cs, box, n_grid, reach, target);
+  build_pairs(cs, box);
+  return cs;
+}
+
+Cells build_cells(Particles& p, const Box& box, double reach, int target, int split_size, std::size_t n_grid) {
+  Cells cs;
+  choose_grid(cs, box, n_grid > 0 ? n_grid : p.n, reach, target);
   p.permute(sort_into_cells(cs, p, box.dim, split_size));
   build_pairs(cs, box);
   for (int c = 0; c < cs.n_top; ++c) refresh_cell_bounds(cs, c, p, box.dim);

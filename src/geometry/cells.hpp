@@ -52,10 +52,16 @@ struct Cells {
   int top_index(const std::array<int, 3>& c) const { return (c[2] * n[1] + c[1]) * n[0] + c[0]; }
 };
 
-// Sort the particles into cells (they are permuted in place) and build the trees.
+// Sort the particles into cells (they are permuted in place, stably) and build the trees.
 // `reach` is the largest search radius any interaction may need before the next rebuild;
-// `target` the wanted particles per top cell; throws if the box cannot hold 2 cells per side.
-Cells build_cells(Particles& p, const Box& box, double reach, int target, int split_size);
+// `target` the wanted particles per top cell, of `n_grid` particles in all (0: p.n; with ranks,
+// the count over all of them, so that every rank draws the same grid); throws if the box cannot
+// hold 2 cells per side.
+Cells build_cells(Particles& p, const Box& box, double reach, int target, int split_size, std::size_t n_grid = 0);
+// The top grid and its pairs alone, as build_cells would draw it for n_grid particles.
+Cells cell_grid(const Box& box, std::size_t n_grid, double reach, int target);
+// The top cell that holds position i.
+int top_cell_of(const Cells& cs, const Particles& p, std::size_t i, int dim);
 
 // Fill the shearing box's transforms into every image of restored cells (the checkpoint keeps
 // their offsets and velocity jumps, the box its parameters).

@@ -1,5 +1,9 @@
 #include "io/output.hpp"
 
+#include <tbb/global_control.h>
+
+#include "parallel/comm.hpp"
+
 #include <unistd.h>
 
 #include <cerrno>
@@ -79,6 +83,8 @@ void RunOutput::open_fresh(bool overwrite, const char* scheme) {
              << "# host: " << hostname() << "\n# git revision: " << build::git_revision
              << "\n# compiler: " << build::compiler << "\n# flags: " << build::flags << "\n# dimension: " << dim_
              << "  Hydro.scheme: " << prm_.get_string("Hydro.scheme") << "  MHD.scheme: " << scheme
+             << "\n# ranks: " << parallel::world().size << ", threads per rank: "
+             << tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)
              << "\n# step time dt min_bin max_bin updates wall_ms\n";
   flush_logs();
 }

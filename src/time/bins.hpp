@@ -5,6 +5,7 @@
 // much faster particles.
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <vector>
 
@@ -18,6 +19,20 @@ struct TimeBins {
   RunState& st;
   const Cells& cs;
   bool global_step;
+  // With ranks: the own top cells, the refresh of the halo's bins and times (and of the
+  // limiter's sweep flags when given) from their owners, and the reductions over ranks.
+  const std::vector<char>* own = nullptr;
+  std::function<void(std::vector<char>*)> sync = [](std::vector<char>*) {};
+  std::function<int(int)> min_all = [](int b) { return b; };
+  std::function<bool(bool)> any_all = [](bool a) { return a; };
+
+  bool owned(int c) const { return !own || (*own)[c]; }
+  template <class F>
+  void for_own(F&& f) const {
+    for (int c = 0; c < cs.n_top; ++c)
+      if (owned(c))
+        for (int i = cs.cells[c].first; i < cs.cells[c].first + cs.cells[c].count; ++i) f(i);
+  }
 
   // New bins for the active particles at tick ti_now; `segment_end` when ti_now is an output
   // time (ticks restart at 0); `initial` for the start-up assignment, before any neighbour bin
@@ -26,28 +41,36 @@ struct TimeBins {
     Particles& p = st.p;
     const std::int64_t start = segment_end ? 0 : ti_now;
     st.bin_gap = 0;  // largest bin difference across a face evaluated this step (the limiter's)
-    for (std::size_t i = 0; i < p.n; ++i)
+    for_own([&](int i) {
       if (p.min_ngb_bin[i] < Timeline::max_depth) st.bin_gap = std::max(st.bin_gap, p.bin[i] - p.min_ngb_bin[i]);
+    });
     int bmin = Timeline::max_depth;
-    for (std::size_t i = 0; i < p.n; ++i) {
-      if (!p.active(i)) continue;
+    for_own([&](int i) {
+      if (!p.active(i)) return;
       int b = st.timeline.bin_for(p.dt_want[i], start);
       if (!global_step && !initial) b = std::min(b, p.min_ngb_bin[i] + 2);
       p.bin[i] = std::max(b, 0);
       bmin = std::min(bmin, p.bin[i]);
+    });
+    if (global_step) bmin = min_all(bmin);
+    if (!global_step && !initial) {
+      sync(nullptr);
+      limit(ti_now);
     }
-    if (!global_step && !initial) limit(ti_now);
-    for (std::size_t i = 0; i < p.n; ++i) {
+    bool unsynchronised = false;
+    for_own([&](int i) {
       if (global_step) p.bin[i] = bmin;
       if (p.active(i)) {
         p.ti_begin[i] = start;
         p.ti_end[i] = start + (std::int64_t{1} << p.bin[i]);
         if (segment_end) p.ti_drift[i] = 0;
       } else if (segment_end) {
-        throw std::logic_error("a particle was not synchronised at an output time");
+        unsynchronised = true;
       }
       p.min_ngb_bin[i] = Timeline::max_depth;
-    }
+    });
+    if (unsynchronised) throw std::logic_error("a particle was not synchronised at an output time");
+    sync(nullptr);
   }
 
   // No particle may sit more than 2 bins above a neighbour. Sweeps start from the particles
@@ -57,6 +80,7 @@ struct TimeBins {
   void limit(std::int64_t ti_now) {
     Particles& p = st.p;
     std::vector<char> src(p.n, 0), next(p.n, 0);
+    const std::vector<std::int64_t> end_before = p.ti_end;
     for (std::size_t i = 0; i < p.n; ++i) src[i] = p.active(i);
     auto lower = [&](int b, int nb) {
       if (p.bin[b] <= nb) return false;
@@ -64,10 +88,7 @@ struct TimeBins {
       if (!p.active(b)) {
         const std::int64_t len = std::int64_t{1} << nb;
         const std::int64_t end = (ti_now / len + 1) * len;
-        if (end < p.ti_end[b]) {
-          p.ti_end[b] = end;
-          ++st.woken;
-        }
+        if (end < p.ti_end[b]) p.ti_end[b] = end;
       }
       return true;
     };
@@ -76,6 +97,8 @@ struct TimeBins {
       if (from_j && lower(i, p.bin[j] + 2)) next[i] = 1;
     };
     // Positions of cells no task touched this step may lag: a 20% wider reach covers them.
+    // Each sweep only lowers bins, so the bins it ends with do not depend on the order the
+    // pairs are visited in (nor on which rank visits them).
     const PairDriver drv{p, cs, 1.2};
     for (int sweep = 0; sweep < 2 * Timeline::max_depth; ++sweep) {
       std::vector<char> cell_src(cs.n_top, 0);
@@ -83,17 +106,21 @@ struct TimeBins {
       for (int c = 0; c < cs.n_top; ++c) {
         const Cell& C = cs.cells[c];
         for (int i = C.first; i < C.first + C.count && !cell_src[c]; ++i) cell_src[c] = src[i];
-        any = any || cell_src[c];
+        any = any || (cell_src[c] && owned(c));
       }
-      if (!any) break;
+      if (!any_all(any)) break;
       std::fill(next.begin(), next.end(), 0);
       const FlagMask from{src.data()};
       for (int c = 0; c < cs.n_top; ++c)
-        if (cell_src[c]) drv.self_task<Dim>(c, from, visit);
+        if (cell_src[c] && owned(c)) drv.self_task<Dim>(c, from, visit);
       for (const auto& pr : cs.pairs)
-        if (cell_src[pr.ci] || cell_src[pr.cj]) drv.pair_task<Dim>(pr, from, visit);
+        if ((cell_src[pr.ci] || cell_src[pr.cj]) && (owned(pr.ci) || owned(pr.cj))) drv.pair_task<Dim>(pr, from, visit);
       src.swap(next);
+      sync(&src);
     }
+    for_own([&](int i) {
+      if (p.ti_end[i] < end_before[i]) ++st.woken;
+    });
   }
 };
 

@@ -22,6 +22,11 @@
 #include "core/failpoint.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output.hpp"
+#include "parallel/comm.hpp"
+#include "parallel/domain.hpp"
+#include "parallel/ranks.hpp"
+#include "parallel/end_of_step_all.hpp"
+#include "parallel/step_exchange.hpp"
 #include "scenes/scenes.hpp"
 #include "tasks/recipe.hpp"
 #include "time/bins.hpp"
@@ -63,6 +68,9 @@ class Engine final : public Simulation {
     dump_steps_ = prm.get_int_list("TaskDump.steps");
     if (!prm.get_bool("TaskDump.enabled")) dump_steps_.clear();
     for (long s : opts.dump_steps) dump_steps_.push_back(s);
+    dom_.rank = parallel::world().rank;
+    dom_.size = parallel::world().size;
+    n_global_ = ic.size();
     ic_ = load_initial_conditions<Dim, S>(st_, cfg_, ic);
   }
 
@@ -84,20 +92,25 @@ class Engine final : public Simulation {
     for (std::size_t i = 0; i < p.n; ++i) hmax = std::max(hmax, p.h[i]);
     rebuild(hmax);
     run_graph(0, nullptr, false, true);
+    parallel::halo_full(p, cells_, dom_);
     reset_initial_energy<Dim, S>(p, cfg_, ic_);
-    TimeBins<Dim> bins{st_, cells_, global_step_};
+    TimeBins<Dim> bins = time_bins();
     bins.assign(0, false, true);
-    if (!global_step_) bins.limit(0);
+    if (!global_step_) {
+      bins.limit(0);
+      bins.sync(nullptr);
+    }
     for (std::size_t i = 0; i < p.n; ++i) {
       p.ti_begin[i] = -(std::int64_t{1} << p.bin[i]);
       p.ti_end[i] = 0;
     }
     run_graph(0, nullptr, false, true);
+    parallel::halo_full(p, cells_, dom_);
     for (std::size_t i = 0; i < p.n; ++i) {
       p.ti_begin[i] = 0;
       p.ti_end[i] = std::int64_t{1} << p.bin[i];
     }
-    eos_ = collect_end_of_step<Dim, S>(p, cfg_, st_.faces.fallbacks.load());
+    eos_ = end_of_step();
     st_.initialised = true;
   }
 
@@ -120,30 +133,32 @@ class Engine final : public Simulation {
     const std::vector<long> per_bin = eos_.per_bin;
     maybe_rebuild(dt);
     std::unique_ptr<tasks::TaskGraph> partial;
-    if (active < static_cast<long>(p.n)) {
+    if (active < eos_.n) {
       std::vector<char> cell_active(cells_.n_top, 0);
       for (int c = 0; c < cells_.n_top; ++c) {
         const Cell& C = cells_.cells[c];
         for (int i = C.first; i < C.first + C.count && !cell_active[c]; ++i) cell_active[c] = p.active(i);
       }
-      partial = tasks::step_graph(cells_, S::passes(cfg_), cell_active);
+      partial = tasks::step_graph(cells_, S::passes(cfg_), cell_active, own_, dests());
     }
     const bool record = std::find(dump_steps_.begin(), dump_steps_.end(), st_.steps + 1) != dump_steps_.end();
     tasks::TaskGraph* graph = partial ? partial.get() : graph_.get();
     run_graph(ti_now, graph, record, false);
     failpoint::reach("step");
+    parallel::halo_full(p, cells_, dom_);
     const bool output_time = st_.timeline.advance_to(ti_now);
-    TimeBins<Dim>{st_, cells_, global_step_}.assign(ti_now, output_time, false);
+    time_bins().assign(ti_now, output_time, false);
     ++st_.steps;
     st_.updates += active;
     st_.dt_last = dt;
-    eos_ = collect_end_of_step<Dim, S>(p, cfg_, st_.faces.fallbacks.load());
+    eos_ = end_of_step();
     const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+    const bool snap = output_time && (!st_.timeline.finished() || prm_.get_bool("Snapshots.write_final"));
+    if (snap) gather();
     if (out_) {
       out_->step_row(st_.steps, st_.timeline.time(), dt, per_bin, active, eos_.totals, ms);
       if (record) out_->task_dump(st_.steps, graph->tasks(), graph->edges(), records_);
-      if (output_time && (!st_.timeline.finished() || prm_.get_bool("Snapshots.write_final")))
-        out_->snapshot(*this, st_.timeline.time());
+      if (snap) out_->snapshot(*this, st_.timeline.time());
     }
     last_graph_ = std::move(partial);
     // A floor hides a failure of positivity; with Hydro.floor_policy=stop it ends the run.
@@ -159,9 +174,12 @@ class Engine final : public Simulation {
   int run() override {
     if (resume_ && done()) return ckpt_.finished_message(std::cerr, st_.steps, st_.timeline.time());
     initialise();  // before the output: a run that fails to start leaves the directory as it was
-    if (opts_.write_output)
+    if (opts_.write_output && parallel::world().root())
       out_ = std::make_unique<io::RunOutput>(prm_, opts_.quiet, Dim, S::name, resume_.get(), opts_.overwrite);
-    if (out_ && !resume_ && prm_.get_bool("Snapshots.write_initial")) out_->snapshot(*this, st_.timeline.time());
+    if (opts_.write_output && !resume_ && prm_.get_bool("Snapshots.write_initial")) {
+      gather();
+      if (out_) out_->snapshot(*this, st_.timeline.time());
+    }
     signals::Watch watch;
     failpoint::reach("start");
     try {
@@ -175,19 +193,21 @@ class Engine final : public Simulation {
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(std::string(e.what()) + crash_record());
     }
+    const bool final_snap = opts_.write_output && max_steps_ > 0 && st_.steps >= max_steps_ &&
+                            !st_.timeline.finished() && prm_.get_bool("Snapshots.write_final");
+    if (final_snap) gather();
     if (out_) {
-      if (max_steps_ > 0 && st_.steps >= max_steps_ && !st_.timeline.finished() &&
-          prm_.get_bool("Snapshots.write_final"))
-        out_->snapshot(*this, st_.timeline.time());
-      out_->finish(st_.steps, st_.updates, wall_seconds(), st_.p.n, st_.p.bytes_per_particle(), riemann_fallbacks(),
-                   riemann_retries());
+      if (final_snap) out_->snapshot(*this, st_.timeline.time());
+      out_->finish(st_.steps, st_.updates, wall_seconds(), static_cast<std::size_t>(eos_.n),
+                   st_.p.bytes_per_particle(), riemann_fallbacks(), riemann_retries());
     }
     if (ckpt_.at_end(st_.steps)) checkpoint();
-    warn_floors(std::cerr);
+    if (parallel::world().root()) warn_floors(std::cerr);
     return 0;
   }
 
   std::string checkpoint() override {
+    if (dom_.on()) throw std::runtime_error(multi_rank_checkpoint);
     if (!st_.initialised) initialise();
     std::string path;
     io::CheckpointInfo c = ckpt_.next(path);
@@ -203,6 +223,7 @@ class Engine final : public Simulation {
   // The state, the cells and the output counters of the checkpoint; the graph and the
   // end-of-step record are derived from them exactly as the interrupted run derived them.
   void restore(const std::string& path, const io::CheckpointInfo& info) override {
+    if (dom_.on()) throw config::ParamError(multi_rank_checkpoint);
     io::read_checkpoint(path, st_, cells_);
     for (int d = 0; d < 3; ++d) cfg_.B0[d] = st_.B0[d];
     if (cfg_.shear.on) {
@@ -210,26 +231,30 @@ class Engine final : public Simulation {
       shear_images(cells_, cfg_.shear);
     }
     graph_ = tasks::step_graph(cells_, S::passes(cfg_));
-    eos_ = collect_end_of_step<Dim, S>(st_.p, cfg_, st_.faces.fallbacks.load());
+    eos_ = end_of_step();
     ic_ = StartupFields{};
     resume_ = std::make_unique<io::OutputCounters>(info.output);
     ckpt_.resumed_from(info.number);
   }
 
-  Totals totals() const override { return collect_end_of_step<Dim, S>(st_.p, cfg_, st_.faces.fallbacks.load()).totals; }
-  const Particles& particles() const override { return st_.p; }
+  Totals totals() const override {
+    if (dom_.on()) return eos_.totals;  // a collective: the last step's
+    return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally()).totals;
+  }
+  // With ranks, on rank 0, every rank's particles as gathered for the last snapshot.
+  const Particles& particles() const override { return dom_.on() ? gathered_ : st_.p; }
   const Box& box() const override { return st_.box; }
   double time() const override { return st_.timeline.time(); }
   long steps_done() const override { return st_.steps; }
   double dt_last() const override { return st_.dt_last; }
   long particle_updates() const override { return st_.updates; }
   double wall_seconds() const override { return std::chrono::duration<double>(clock::now() - wall_start_).count(); }
-  long riemann_fallbacks() const override { return st_.faces.fallbacks.load(); }
-  long riemann_retries() const override { return st_.faces.retries.load(); }
-  int max_bin_gap() const override { return st_.bin_gap; }
-  long woken() const override { return st_.woken; }
+  long riemann_fallbacks() const override { return dom_.on() ? eos_.fallbacks : st_.faces.fallbacks.load(); }
+  long riemann_retries() const override { return dom_.on() ? eos_.retries : st_.faces.retries.load(); }
+  int max_bin_gap() const override { return dom_.on() ? eos_.bin_gap : st_.bin_gap; }
+  long woken() const override { return dom_.on() ? eos_.woken : st_.woken; }
   std::vector<io::Dataset> export_datasets() const override {
-    return vpmhd::export_datasets<Dim, S>(st_.p, st_.box, cfg_);
+    return vpmhd::export_datasets<Dim, S>(particles(), st_.box, cfg_);
   }
   const std::vector<tasks::TaskRecord>& task_records() const override { return records_; }
   const std::vector<tasks::Task>& graph_tasks() const override {
@@ -247,7 +272,7 @@ class Engine final : public Simulation {
   std::string crash_record() const {
     std::string note = " (step " + std::to_string(st_.steps + 1) + ", t=" + std::to_string(st_.timeline.time()) +
                        ", MHD.scheme=" + S::name + ", Hydro.scheme=" + prm_.get_string("Hydro.scheme") + ")";
-    if (!out_) return note;
+    if (!out_ || dom_.on()) return note;
     char name[48];
     std::snprintf(name, sizeof name, "/crash_%06ld.hdf5", st_.steps + 1);
     const std::string path = out_->directory() + name;
@@ -281,9 +306,64 @@ class Engine final : public Simulation {
       for (std::size_t i = 0; i < p.n; ++i) shear_wrap(cfg_.shear, p, i);
     for (int d = 0; d < Dim; ++d)
       for (std::size_t i = 0; i < p.n; ++i) wrap_position(p.x[d][i], st_.box.L[d]);
-    cells_ = build_cells(p, st_.box, 1.3 * hmax, task_size_, split_size_);
-    graph_ = tasks::step_graph(cells_, S::passes(cfg_));
+    if (dom_.on()) {
+      parallel::RebuildSpec spec;
+      spec.reach = 1.3 * hmax;
+      spec.target = task_size_;
+      spec.split = split_size_;
+      spec.n_global = n_global_;
+      spec.first = !distributed_;
+      parallel::distribute(p, cells_, dom_, st_.box, spec);
+      distributed_ = true;
+      own_.assign(cells_.n_top, 0);
+      for (int c = 0; c < cells_.n_top; ++c) own_[c] = dom_.local(c);
+    } else {
+      cells_ = build_cells(p, st_.box, 1.3 * hmax, task_size_, split_size_);
+    }
+    graph_ = tasks::step_graph(cells_, S::passes(cfg_), {}, own_, dests());
     st_.drift_since_rebuild = 0;
+  }
+
+  const std::vector<std::vector<int>>* dests() const { return dom_.on() ? &dom_.dests : nullptr; }
+
+  TimeBins<Dim> time_bins() {
+    TimeBins<Dim> b{st_, cells_, global_step_};
+    if (!dom_.on()) return b;
+    b.own = &own_;
+    b.sync = [this](std::vector<char>* src) { parallel::halo_bins(st_.p, cells_, dom_, src); };
+    b.min_all = [](int x) {
+      std::int64_t v = x;
+      parallel::allreduce_min_i64(&v, 1);
+      return static_cast<int>(v);
+    };
+    b.any_all = [](bool a) {
+      std::int64_t v = a ? 1 : 0;
+      parallel::allreduce_max_i64(&v, 1);
+      return v != 0;
+    };
+    return b;
+  }
+
+  RankTally rank_tally() const {
+    RankTally r;
+    r.fallbacks = st_.faces.fallbacks.load();
+    r.retries = st_.faces.retries.load();
+    r.woken = st_.woken;
+    r.bin_gap = st_.bin_gap;
+    r.h_capped = st_.h_capped.load() ? 1 : 0;
+    return r;
+  }
+
+  // The step's record: on one rank from its cells; with ranks, every rank's cell tallies in one
+  // collective, combined in cell order on each (the same bits everywhere).
+  EndOfStep end_of_step() {
+    if (!dom_.on()) return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally());
+    return parallel::end_of_step_all<Dim, S>(st_.p, cfg_, cells_, own_, rank_tally());
+  }
+
+  // Rank 0 collects every rank's particles for a snapshot (all ranks call it).
+  void gather() {
+    if (dom_.on()) gathered_ = parallel::gather_particles(st_.p, cells_, dom_);
   }
 
   double min_cell_width() const {
@@ -295,7 +375,7 @@ class Engine final : public Simulation {
   // Neighbours within max(h_i, h_j) must sit in adjacent top cells for the whole step.
   void maybe_rebuild(double dt) {
     const double step_drift = eos_.v_max * dt;
-    if (min_cell_width() - 2.0 * (st_.drift_since_rebuild + step_drift) < 1.1 * eos_.h_max || st_.h_capped.load()) {
+    if (min_cell_width() - 2.0 * (st_.drift_since_rebuild + step_drift) < 1.1 * eos_.h_max || eos_.h_capped) {
       st_.h_capped = false;
       rebuild(eos_.h_max);
     }
@@ -312,9 +392,25 @@ class Engine final : public Simulation {
     Passes<Dim, S> P{st_.p, cells_, K_, cfg_, hcap_, &st_.h_capped, &st_.faces, ti_now, st_.timeline.tick_size()};
     TaskRunner<Dim, S> runner{st_.p, cells_, cfg_, dt_max_, initial};
     records_.clear();
-    const std::function<void(const tasks::Task&)> body = [&](const tasks::Task& t) { runner.execute(P, t); };
-    graph->run(body, serial_, record, &records_);
+    std::unique_ptr<parallel::StepExchange> ex;
+    if (dom_.on()) ex = std::make_unique<parallel::StepExchange>(dom_, st_.p, cells_, graph->tasks(), !serial_);
+    const std::function<void(const tasks::Task&)> body = [&](const tasks::Task& t) {
+      if (t.type.shape == tasks::Shape::send)
+        ex->send(t);
+      else if (t.type.shape == tasks::Shape::recv)
+        ex->recv_wait(t);
+      else
+        runner.execute(P, t);
+    };
+    const tasks::TaskGraph::AsyncBody async = [&](const tasks::Task& t, tasks::TaskGraph::Done done) {
+      ex->recv_async(t, std::move(done));
+    };
+    graph->run(body, serial_, record, &records_, ex && !serial_ ? &async : nullptr);
+    if (ex) ex->finish();
   }
+
+  static constexpr const char* multi_rank_checkpoint =
+      "checkpoints and restarts run on one rank only: start the run without mpirun to checkpoint it";
 
   const config::Params prm_;  // a copy: a restarted run's parameters come from its checkpoint
   RunOptions opts_;
@@ -328,6 +424,12 @@ class Engine final : public Simulation {
   // Rebuilt from the state, never carried across steps: the cells, the graphs and their traces.
   Cells cells_;
   std::unique_ptr<tasks::TaskGraph> graph_, last_graph_;
+  // With ranks: the decomposition, the own top cells and (rank 0) the gathered particles.
+  parallel::Domain dom_;
+  std::vector<char> own_;
+  bool distributed_ = false;
+  std::size_t n_global_ = 0;
+  Particles gathered_;
   std::vector<tasks::TaskRecord> records_;
   double hcap_ = 0;
   // Fixed by the parameters.

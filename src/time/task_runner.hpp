@@ -41,6 +41,8 @@ struct TaskRunner {
         break;
       }
       case Shape::timestep: timestep(P, t.ci); break;
+      case Shape::send:  // the step exchange runs these (src/parallel/step_exchange.hpp)
+      case Shape::recv:
       case Shape::count: break;
     }
   }

@@ -1,0 +1,182 @@
+#include "parallel/step_exchange.hpp"
+
+#include <mpi.h>
+
+#include <chrono>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <unordered_map>
+
+#include "parallel/mpi_comms.hpp"
+
+namespace vpmhd::parallel {
+
+namespace {
+int tree_size(const Cells& cs, int c) {
+  const Cell& C = cs.cells[c];
+  int n = 1;
+  if (!C.leaf())
+    for (int o = 0; o < C.n_children; ++o) n += tree_size(cs, C.child_first + o);
+  return n;
+}
+}  // namespace
+
+struct StepExchange::Impl {
+  struct In {
+    int cell = -1;
+    std::vector<char> buf;
+    MPI_Request req = MPI_REQUEST_NULL;
+    bool arrived = false, ready = false, done = false;
+    tasks::TaskGraph::Done cb;
+  };
+  Impl(const Domain& d, Particles& pp, Cells& c, bool a) : dom(d), p(pp), cs(c), comm(step_comm()), async(a) {}
+  const Domain& dom;
+  Particles& p;
+  Cells& cs;
+  MPI_Comm comm;
+  std::vector<In> in;
+  std::unordered_map<long long, int> in_of;  // slot * n_top + cell -> index into `in`
+  std::vector<std::vector<char>> out;        // one buffer per send task, by (slot, cell)
+  std::unordered_map<long long, int> out_of;
+  std::mutex mutex;                          // guards In::ready/cb and `posted`
+  std::vector<MPI_Request> posted;           // sends handed over by send tasks
+  int sends_expected = 0, sends_posted = 0;
+  std::thread progress;
+  bool async = false;
+
+  long long key(const tasks::Task& t) const { return static_cast<long long>(t.slot) * cs.n_top + t.ci; }
+  int tag(const tasks::Task& t) const {
+    const long long k = key(t);
+    if (k > tag_ub()) throw std::runtime_error("halo message tag " + std::to_string(k) + " exceeds MPI_TAG_UB");
+    return static_cast<int>(k);
+  }
+
+  void unpack(In& r) {
+    const Cell& C = cs.cells[r.cell];
+    const char* at = r.buf.data();
+    unpack_range(p, C.first, C.count, false, at);
+    unpack_tree_hmax(cs, r.cell, at);
+    if (at != r.buf.data() + r.buf.size())
+      throw std::logic_error("halo message of cell " + std::to_string(r.cell) + " has the wrong size");
+  }
+
+  // Tests receives and sends until every receive is unpacked and every send has left.
+  void run_progress() {
+    int remaining = static_cast<int>(in.size());
+    std::vector<MPI_Request> sends;
+    std::vector<In*> todo;
+    for (;;) {
+      bool moved = false;
+      for (In& r : in) {
+        if (r.arrived) continue;
+        int flag = 0;
+        MPI_Test(&r.req, &flag, MPI_STATUS_IGNORE);
+        if (flag) r.arrived = moved = true;
+      }
+      todo.clear();
+      bool all_posted = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (In& r : in)
+          if (r.arrived && r.ready && !r.done) {
+            r.done = true;
+            todo.push_back(&r);
+          }
+        sends.insert(sends.end(), posted.begin(), posted.end());
+        posted.clear();
+        all_posted = sends_posted == sends_expected;
+      }
+      for (In* r : todo) {
+        unpack(*r);
+        r->cb();
+        --remaining;
+        moved = true;
+      }
+      int sends_done = 0;
+      if (!sends.empty()) MPI_Testall(static_cast<int>(sends.size()), sends.data(), &sends_done, MPI_STATUSES_IGNORE);
+      if (sends_done) sends.clear();
+      if (remaining == 0 && all_posted && sends.empty()) return;
+      if (!moved) std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
+  }
+};
+
+StepExchange::StepExchange(const Domain& dom, Particles& p, Cells& cs, const std::vector<tasks::Task>& tasks,
+                           bool async)
+    : impl_(std::make_unique<Impl>(dom, p, cs, async)) {
+  Impl& m = *impl_;
+  const std::size_t per_particle = packed_bytes(p, false);
+  for (const tasks::Task& t : tasks) {
+    if (t.type.shape == tasks::Shape::send) {
+      m.out_of[m.key(t)] = static_cast<int>(m.out.size());
+      m.out.emplace_back();
+      m.sends_expected++;
+    }
+    if (t.type.shape != tasks::Shape::recv) continue;
+    Impl::In r;
+    r.cell = t.ci;
+    r.buf.resize(per_particle * cs.cells[t.ci].count + sizeof(double) * tree_size(cs, t.ci));
+    m.in_of[m.key(t)] = static_cast<int>(m.in.size());
+    m.in.push_back(std::move(r));
+  }
+  // Posted in task order, before any task runs: every message finds its buffer waiting.
+  for (const tasks::Task& t : tasks) {
+    if (t.type.shape != tasks::Shape::recv) continue;
+    Impl::In& r = m.in[m.in_of.at(m.key(t))];
+    MPI_Irecv(r.buf.data(), static_cast<int>(r.buf.size()), MPI_BYTE, dom.owner[t.ci], m.tag(t), m.comm, &r.req);
+  }
+  if (async && (!m.in.empty() || m.sends_expected > 0)) m.progress = std::thread([&m] { m.run_progress(); });
+}
+
+StepExchange::~StepExchange() {
+  if (impl_ && impl_->progress.joinable()) impl_->progress.join();
+}
+
+void StepExchange::send(const tasks::Task& t) {
+  Impl& m = *impl_;
+  std::vector<char>& buf = m.out[m.out_of.at(m.key(t))];
+  const Cell& C = m.cs.cells[t.ci];
+  buf.clear();
+  pack_range(m.p, C.first, C.count, false, buf);
+  pack_tree_hmax(m.cs, t.ci, buf);
+  std::vector<MPI_Request> reqs;
+  for (int r : m.dom.dests[t.ci]) {
+    reqs.emplace_back();
+    MPI_Isend(buf.data(), static_cast<int>(buf.size()), MPI_BYTE, r, m.tag(t), m.comm, &reqs.back());
+  }
+  std::lock_guard<std::mutex> lock(m.mutex);
+  m.posted.insert(m.posted.end(), reqs.begin(), reqs.end());
+  m.sends_posted++;
+  bytes_sent_ += static_cast<long long>(buf.size() * reqs.size());
+  messages_sent_ += static_cast<long>(reqs.size());
+}
+
+void StepExchange::recv_wait(const tasks::Task& t) {
+  Impl& m = *impl_;
+  Impl::In& r = m.in[m.in_of.at(m.key(t))];
+  MPI_Wait(&r.req, MPI_STATUS_IGNORE);
+  r.arrived = r.ready = r.done = true;
+  m.unpack(r);
+}
+
+void StepExchange::recv_async(const tasks::Task& t, tasks::TaskGraph::Done done) {
+  Impl& m = *impl_;
+  std::lock_guard<std::mutex> lock(m.mutex);
+  Impl::In& r = m.in[m.in_of.at(m.key(t))];
+  r.cb = std::move(done);
+  r.ready = true;
+}
+
+void StepExchange::finish() {
+  Impl& m = *impl_;
+  if (m.progress.joinable()) {
+    m.progress.join();
+    return;
+  }
+  if (!m.posted.empty()) MPI_Waitall(static_cast<int>(m.posted.size()), m.posted.data(), MPI_STATUSES_IGNORE);
+  m.posted.clear();
+}
+
+}  // namespace vpmhd::parallel
