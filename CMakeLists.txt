@@ -137,6 +137,19 @@ if(VPMHD_BUILD_TESTS)
       --reference-bin $<TARGET_FILE:vpmhd_reference>)
   set_tests_properties("verify.py --quick runs the speed and accuracy pipeline end to end"
     PROPERTIES LABELS "validation;verify" TIMEOUT 900)
+  # Ranks against one rank (tests/mpi/test_mpi.py), through mpirun, oversubscribed.
+  foreach(_s direct cg vp ep)
+    add_test(NAME "mpi ${_s} on 2 and 3 ranks is bitwise the 1-rank run, MFM and MFV, individual steps"
+      COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/mpi/test_mpi.py identity --scheme ${_s}
+        --vpmhd $<TARGET_FILE:vpmhd> --mpirun ${MPIEXEC_EXECUTABLE})
+    set_tests_properties("mpi ${_s} on 2 and 3 ranks is bitwise the 1-rank run, MFM and MFV, individual steps"
+      PROPERTIES LABELS "mpi" TIMEOUT 600 RUN_SERIAL TRUE)
+  endforeach()
+  foreach(_c conservation migration errors)
+    add_test(NAME "mpi ${_c}" COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/mpi/test_mpi.py ${_c}
+      --vpmhd $<TARGET_FILE:vpmhd> --mpirun ${MPIEXEC_EXECUTABLE})
+    set_tests_properties("mpi ${_c}" PROPERTIES LABELS "mpi" TIMEOUT 600 RUN_SERIAL TRUE)
+  endforeach()
   add_test(NAME "the Orszag-Tang centre diagnostic measures known hot spots"
     COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/test_centre.py)
   set_tests_properties("the Orszag-Tang centre diagnostic measures known hot spots" PROPERTIES LABELS "unit;verify")

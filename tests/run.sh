@@ -22,7 +22,7 @@ sanitized() {  # build directory, CMake option
 sanitized "$build-asan" VPMHD_ASAN
 (cd "$build-asan" &&
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --output-on-failure -j "$jobs" -LE "validation|long")
+    ctest --output-on-failure -j "$jobs" -LE "validation|long|mpi")
 sanitized "$build-tsan" VPMHD_TSAN
 (cd "$build-tsan" &&
   TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
