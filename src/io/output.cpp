@@ -211,6 +211,14 @@ void RunOutput::message(const std::string& line) {
   if (meter_) meter_->message(line);
 }
 
+void RunOutput::log_line(const std::string& line) {
+  message(line);
+  if (timesteps_.is_open()) {
+    timesteps_ << line << '\n';
+    flush_logs();
+  }
+}
+
 void RunOutput::task_dump(long step, const std::vector<tasks::Task>& tasks,
                           const std::vector<std::pair<int, int>>& edges, const std::vector<tasks::TaskRecord>& recs) {
   std::ostringstream stem;

@@ -39,6 +39,7 @@ class RunOutput {
   // What a checkpoint records to continue these files (the logs are flushed first).
   OutputCounters counters();
   void message(const std::string& line);  // a progress line, when progress lines are on
+  void log_line(const std::string& line);  // a comment line in timesteps.txt (and a progress line)
 
  private:
   void open_fresh(bool overwrite, const char* scheme);

@@ -71,6 +71,9 @@ void barrier() {
 void allreduce_max(double* v, int n) {
   if (g_world.on()) check(MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce");
 }
+void allreduce_sum(double* v, int n) {
+  if (g_world.on()) check(MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD), "MPI_Allreduce");
+}
 void allreduce_min_i64(std::int64_t* v, int n) {
   if (g_world.on()) check(MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_INT64_T, MPI_MIN, MPI_COMM_WORLD), "MPI_Allreduce");
 }

@@ -25,6 +25,7 @@ void finalize();
 // Collectives of the step loop (all no-ops on one rank).
 void barrier();
 void allreduce_max(double* v, int n);
+void allreduce_sum(double* v, int n);
 void allreduce_min_i64(std::int64_t* v, int n);
 void allreduce_sum_i64(std::int64_t* v, int n);
 void allreduce_max_i64(std::int64_t* v, int n);

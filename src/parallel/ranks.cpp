@@ -108,14 +108,16 @@ void distribute(Particles& p, Cells& cs, Domain& dom, const Box& box, const Rebu
   // Owners: kept while the grid is the same, drawn anew (SFC on counts, or METIS on measured
   // costs) when it changes or a repartition is asked for; drawn on rank 0, the same everywhere.
   const bool same_grid = dom.owner.size() == static_cast<std::size_t>(grid.n_top) && !spec.first;
-  if (!same_grid || spec.cost) {
+  // Costs measured on the old cells weigh the new ones only when the grid is the same.
+  const std::vector<double>* cost = same_grid && spec.cost && spec.cost->size() == dom.owner.size() ? spec.cost : nullptr;
+  if (!same_grid || cost) {
     std::vector<std::int64_t> count(grid.n_top, 0);
     for (int t : top) count[t]++;
     if (!spec.first) allreduce_sum_i64(count.data(), grid.n_top);
     std::vector<double> weight(count.begin(), count.end());
     std::vector<int> owner;
     if (w.root())
-      owner = spec.cost ? partition_metis(grid, *spec.cost, w.size) : partition_sfc(grid, weight, w.size);
+      owner = cost ? partition_metis(grid, *cost, w.size) : partition_sfc(grid, weight, w.size);
     broadcast(owner, 0);
     dom.owner = owner;
   }

@@ -45,6 +45,7 @@ struct StepExchange::Impl {
   int sends_expected = 0, sends_posted = 0;
   std::thread progress;
   bool async = false;
+  std::atomic<long long> busy_ns{0};
 
   long long key(const tasks::Task& t) const { return static_cast<long long>(t.slot) * cs.n_top + t.ci; }
   int tag(const tasks::Task& t) const {
@@ -54,12 +55,14 @@ struct StepExchange::Impl {
   }
 
   void unpack(In& r) {
+    const std::int64_t t0 = tasks::now_ns();
     const Cell& C = cs.cells[r.cell];
     const char* at = r.buf.data();
     unpack_range(p, C.first, C.count, false, at);
     unpack_tree_hmax(cs, r.cell, at);
     if (at != r.buf.data() + r.buf.size())
       throw std::logic_error("halo message of cell " + std::to_string(r.cell) + " has the wrong size");
+    busy_ns.fetch_add(tasks::now_ns() - t0, std::memory_order_relaxed);
   }
 
   // Tests receives and sends until every receive is unpacked and every send has left.
@@ -136,6 +139,7 @@ StepExchange::~StepExchange() {
 
 void StepExchange::send(const tasks::Task& t) {
   Impl& m = *impl_;
+  const std::int64_t t0 = tasks::now_ns();
   std::vector<char>& buf = m.out[m.out_of.at(m.key(t))];
   const Cell& C = m.cs.cells[t.ci];
   buf.clear();
@@ -146,6 +150,7 @@ void StepExchange::send(const tasks::Task& t) {
     reqs.emplace_back();
     MPI_Isend(buf.data(), static_cast<int>(buf.size()), MPI_BYTE, r, m.tag(t), m.comm, &reqs.back());
   }
+  m.busy_ns.fetch_add(tasks::now_ns() - t0, std::memory_order_relaxed);
   std::lock_guard<std::mutex> lock(m.mutex);
   m.posted.insert(m.posted.end(), reqs.begin(), reqs.end());
   m.sends_posted++;
@@ -168,6 +173,8 @@ void StepExchange::recv_async(const tasks::Task& t, tasks::TaskGraph::Done done)
   r.cb = std::move(done);
   r.ready = true;
 }
+
+double StepExchange::busy_seconds() const { return 1e-9 * static_cast<double>(impl_->busy_ns.load()); }
 
 void StepExchange::finish() {
   Impl& m = *impl_;

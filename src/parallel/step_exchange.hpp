@@ -32,6 +32,8 @@ class StepExchange {
   // Bytes sent and messages posted by this rank in the step (the dumps' communication volume).
   long long bytes_sent() const { return bytes_sent_; }
   long messages_sent() const { return messages_sent_; }
+  // Seconds spent packing and unpacking (the communication tasks' own work).
+  double busy_seconds() const;
 
  private:
   struct Impl;

@@ -29,6 +29,8 @@ struct EndOfStep {
   long fallbacks = 0, retries = 0, woken = 0;
   int bin_gap = 0;
   bool h_capped = false;
+  double work_max = 0, work_mean = 0;  // per rank, seconds of task time since the last repartition
+  double imbalance() const { return work_mean > 0 ? work_max / work_mean - 1.0 : 0.0; }
 };
 
 // One top cell's share of the record. Sums are taken per cell and then over the cells in index
@@ -41,6 +43,7 @@ struct CellTally {
 };
 struct RankTally {
   std::int64_t fallbacks = 0, retries = 0, woken = 0, bin_gap = 0, h_capped = 0;
+  std::int64_t work_ns = 0;  // task time since the last repartition (load balance)
 };
 
 template <int Dim, class S>
@@ -124,6 +127,8 @@ inline EndOfStep combine_tallies(const std::vector<const CellTally*>& cells, con
     e.woken += r.woken;
     e.bin_gap = std::max(e.bin_gap, static_cast<int>(r.bin_gap));
     e.h_capped = e.h_capped || r.h_capped;
+    e.work_max = std::max(e.work_max, 1e-9 * static_cast<double>(r.work_ns));
+    e.work_mean += 1e-9 * static_cast<double>(r.work_ns) / static_cast<double>(ranks.size());
   }
   T.fallbacks = e.fallbacks;
   e.v_max = std::sqrt(v2max);

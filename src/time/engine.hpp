@@ -65,6 +65,8 @@ class Engine final : public Simulation {
     dt_max_ = prm.get_double("TimeIntegration.dt_max");
     global_step_ = prm.get_bool("TimeIntegration.global_step");
     floor_stop_ = prm.get_string("Hydro.floor_policy") == "stop";
+    rebalance_threshold_ = prm.get_double("Runtime.rebalance_threshold");
+    rebalance_every_ = prm.get_int("Runtime.rebalance_every");
     dump_steps_ = prm.get_int_list("TaskDump.steps");
     if (!prm.get_bool("TaskDump.enabled")) dump_steps_.clear();
     for (long s : opts.dump_steps) dump_steps_.push_back(s);
@@ -145,13 +147,22 @@ class Engine final : public Simulation {
     tasks::TaskGraph* graph = partial ? partial.get() : graph_.get();
     run_graph(ti_now, graph, record, false);
     failpoint::reach("step");
-    parallel::halo_full(p, cells_, dom_);
-    const bool output_time = st_.timeline.advance_to(ti_now);
-    time_bins().assign(ti_now, output_time, false);
+    bool output_time = false;
+    {
+      const auto t1 = clock::now();
+      parallel::halo_full(p, cells_, dom_);
+      output_time = st_.timeline.advance_to(ti_now);
+      time_bins().assign(ti_now, output_time, false);
+      if (dom_.on()) comm_.add(t1);
+    }
     ++st_.steps;
     st_.updates += active;
     st_.dt_last = dt;
-    eos_ = end_of_step();
+    {
+      const auto t1 = clock::now();
+      eos_ = end_of_step();
+      if (dom_.on()) comm_.add(t1);
+    }
     const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
     const bool snap = output_time && (!st_.timeline.finished() || prm_.get_bool("Snapshots.write_final"));
     if (snap) gather();
@@ -196,6 +207,7 @@ class Engine final : public Simulation {
     const bool final_snap = opts_.write_output && max_steps_ > 0 && st_.steps >= max_steps_ &&
                             !st_.timeline.finished() && prm_.get_bool("Snapshots.write_final");
     if (final_snap) gather();
+    if (dom_.on()) report_communication();
     if (out_) {
       if (final_snap) out_->snapshot(*this, st_.timeline.time());
       out_->finish(st_.steps, st_.updates, wall_seconds(), static_cast<std::size_t>(eos_.n),
@@ -284,6 +296,31 @@ class Engine final : public Simulation {
     }
   }
 
+  // Between-step exchanges, the end-of-step collective and the halo tasks' packing, per rank;
+  // the largest share and the traffic go into timesteps.txt.
+  struct CommTime {
+    double seconds = 0;
+    long long bytes = 0;
+    long messages = 0;
+    void add(std::chrono::steady_clock::time_point since, double extra = 0, long long b = 0, long m = 0) {
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count() + extra;
+      bytes += b;
+      messages += m;
+    }
+  };
+  void report_communication() {
+    double share[2] = {comm_.seconds / std::max(wall_seconds(), 1e-30), -comm_.seconds / std::max(wall_seconds(), 1e-30)};
+    parallel::allreduce_max(share, 2);
+    std::int64_t traffic[2] = {comm_.bytes, comm_.messages};
+    parallel::allreduce_sum_i64(traffic, 2);
+    if (out_)
+      out_->log_line("# ranks: " + std::to_string(dom_.size) + ", repartitions " + std::to_string(rebalances_) +
+                    "; communication " + std::to_string(100 * share[0]) + " % of the wall time on the busiest rank (" +
+                    std::to_string(-100 * share[1]) + " % on the least); halo tasks sent " +
+                    std::to_string(traffic[0] / std::max<long>(st_.steps, 1)) + " B in " +
+                    std::to_string(traffic[1] / std::max<long>(st_.steps, 1)) + " messages per step");
+  }
+
   // The end-of-run word on floors and fallbacks; a warning when more than 1 % of the particles
   // finish on the floor.
   void warn_floors(std::ostream& os) const {
@@ -297,7 +334,7 @@ class Engine final : public Simulation {
 
   // Bring every particle to the current time, wrap positions that left the box (the cells that
   // relied on the unwrapped values are rebuilt now) and sort them into new cells.
-  void rebuild(double hmax) {
+  void rebuild(double hmax, bool rebalance = false) {
     Particles& p = st_.p;
     Integrator<Dim, S> I{p, cfg_};
     const std::int64_t now = st_.timeline.tick();
@@ -313,7 +350,19 @@ class Engine final : public Simulation {
       spec.split = split_size_;
       spec.n_global = n_global_;
       spec.first = !distributed_;
+      // Each cell weighs what its owner's tasks on it cost since the last repartition.
+      std::vector<double> cost(cell_ns_.begin(), cell_ns_.end());
+      if (rebalance) {
+        parallel::allreduce_sum(cost.data(), static_cast<int>(cost.size()));
+        spec.cost = &cost;
+        ++rebalances_;
+      }
       parallel::distribute(p, cells_, dom_, st_.box, spec);
+      if (rebalance || spec.first) {
+        balanced_at_ = st_.steps;
+        work_ns_ = 0;
+      }
+      cell_ns_ = std::vector<std::atomic<long long>>(cells_.n_top);
       distributed_ = true;
       own_.assign(cells_.n_top, 0);
       for (int c = 0; c < cells_.n_top; ++c) own_[c] = dom_.local(c);
@@ -351,6 +400,7 @@ class Engine final : public Simulation {
     r.woken = st_.woken;
     r.bin_gap = st_.bin_gap;
     r.h_capped = st_.h_capped.load() ? 1 : 0;
+    r.work_ns = work_ns_;
     return r;
   }
 
@@ -373,11 +423,15 @@ class Engine final : public Simulation {
   }
 
   // Neighbours within max(h_i, h_j) must sit in adjacent top cells for the whole step.
+  // A repartition waits for the next rebuild, when the particles are sorted into new cells
+  // anyway: moving cells at any other time would change the order of sums that a one-rank run
+  // keeps, so it is never done then.
   void maybe_rebuild(double dt) {
     const double step_drift = eos_.v_max * dt;
     if (min_cell_width() - 2.0 * (st_.drift_since_rebuild + step_drift) < 1.1 * eos_.h_max || eos_.h_capped) {
       st_.h_capped = false;
-      rebuild(eos_.h_max);
+      rebuild(eos_.h_max, dom_.on() && st_.steps - balanced_at_ >= rebalance_every_ &&
+                              eos_.imbalance() > rebalance_threshold_);
     }
     st_.drift_since_rebuild += step_drift;
     hcap_ = min_cell_width() - 2.0 * st_.drift_since_rebuild;
@@ -394,19 +448,42 @@ class Engine final : public Simulation {
     records_.clear();
     std::unique_ptr<parallel::StepExchange> ex;
     if (dom_.on()) ex = std::make_unique<parallel::StepExchange>(dom_, st_.p, cells_, graph->tasks(), !serial_);
+    std::atomic<long long> work{0};
     const std::function<void(const tasks::Task&)> body = [&](const tasks::Task& t) {
-      if (t.type.shape == tasks::Shape::send)
+      if (t.type.shape == tasks::Shape::send) {
         ex->send(t);
-      else if (t.type.shape == tasks::Shape::recv)
+      } else if (t.type.shape == tasks::Shape::recv) {
         ex->recv_wait(t);
-      else
+      } else if (!ex) {
         runner.execute(P, t);
+      } else {
+        const std::int64_t t0 = tasks::now_ns();
+        runner.execute(P, t);
+        charge(t, tasks::now_ns() - t0, work);
+      }
     };
     const tasks::TaskGraph::AsyncBody async = [&](const tasks::Task& t, tasks::TaskGraph::Done done) {
       ex->recv_async(t, std::move(done));
     };
     graph->run(body, serial_, record, &records_, ex && !serial_ ? &async : nullptr);
-    if (ex) ex->finish();
+    if (ex) {
+      const auto t0 = clock::now();
+      ex->finish();
+      comm_.add(t0, ex->busy_seconds(), ex->bytes_sent(), ex->messages_sent());
+    }
+    work_ns_ += work.load();
+  }
+
+  // A task's time to the own cells it works for (halves for a pair of two own cells).
+  void charge(const tasks::Task& t, std::int64_t ns, std::atomic<long long>& work) {
+    work.fetch_add(ns, std::memory_order_relaxed);
+    const bool i = t.ci >= 0 && own_[t.ci], j = t.cj >= 0 && own_[t.cj];
+    if (i && j) {
+      cell_ns_[t.ci].fetch_add(ns / 2, std::memory_order_relaxed);
+      cell_ns_[t.cj].fetch_add(ns - ns / 2, std::memory_order_relaxed);
+    } else if (i || j) {
+      cell_ns_[i ? t.ci : t.cj].fetch_add(ns, std::memory_order_relaxed);
+    }
   }
 
   static constexpr const char* multi_rank_checkpoint =
@@ -428,6 +505,11 @@ class Engine final : public Simulation {
   parallel::Domain dom_;
   std::vector<char> own_;
   bool distributed_ = false;
+  CommTime comm_;
+  double rebalance_threshold_ = 0.1;
+  long rebalance_every_ = 100, balanced_at_ = 0, rebalances_ = 0;
+  std::int64_t work_ns_ = 0;
+  std::vector<std::atomic<long long>> cell_ns_;  // own cells' task time since the last repartition
   std::size_t n_global_ = 0;
   Particles gathered_;
   std::vector<tasks::TaskRecord> records_;

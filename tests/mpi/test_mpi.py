@@ -9,7 +9,8 @@ ranks of one thread each, then asserts:
   conservation  sedov_2d 48^2, 60 steps of strongly mixed bins (the limiter wakes particles):
                 mass, momentum and energy over 3 ranks conserved to round-off, as on one rank;
   migration     a uniform flow at an angle, 100 steps on 16 top cells: particles travel several
-                cells (so they change rank), every ParticleID exists exactly once, results equal;
+                cells (so they change rank), every ParticleID exists exactly once, results equal,
+                also when METIS repartitions on the measured costs at every rebuild it may;
   errors        a bad parameter under mpirun: exit status 2 and one error line, not one per rank.
 """
 import argparse
@@ -141,6 +142,11 @@ elif args.case == "migration":
     base = run("flow-r1t2", 1, sets)
     other = run("flow-r3t1", 3, sets)
     compare_runs(base, other, "uniform flow: 3 ranks against 1")
+    moved = run("flow-r3t1-rebalanced", 3, sets + ["Runtime.rebalance_every=10", "Runtime.rebalance_threshold=0"])
+    compare_runs(base, moved, "uniform flow, repartitioned: 3 ranks against 1")
+    log = open(os.path.join(moved, "timesteps.txt")).read()
+    n = int(log.split("repartitions ")[1].split(";")[0]) if "repartitions " in log else 0
+    check(n >= 2, f"METIS repartitioned {n} times in 100 steps")
     with h5py.File(os.path.join(other, snapshots(other)[-1])) as f:
         ids = f["PartType0/ParticleIDs"][:]
         t = f["Header"].attrs["Time"]
