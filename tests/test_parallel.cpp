@@ -93,6 +93,7 @@ TEST_CASE("a cell's particles packed and unpacked are the same bits, positions l
   Particles p = test::disordered_set<2>(8, 0.3, 7, 20.0);
   for (std::size_t i = 0; i < p.n; ++i) p.bin[i] = static_cast<int>(i % 5), p.id[i] = 1000 + i;
   Particles q = test::disordered_set<2>(8, 0.3, 8, 20.0);  // other positions
+  for (std::size_t i = 0; i < p.n; ++i) p.min_ngb_bin[i] = 7, q.min_ngb_bin[i] = 3;
   std::vector<char> buf;
   parallel::pack_range(p, 10, 20, false, buf);
   CHECK(buf.size() == 20 * parallel::packed_bytes(p, false));
@@ -100,11 +101,13 @@ TEST_CASE("a cell's particles packed and unpacked are the same bits, positions l
   parallel::unpack_range(q, 10, 20, false, at);
   CHECK(at == buf.data() + buf.size());
   for (int i = 10; i < 30; ++i) {
-    CHECK(q.h[i] == p.h[i]);
+    CHECK(q.h[i] == p.h[i]);  // read by neighbours (F_HALO)
     CHECK(q.id[i] == p.id[i]);
     CHECK(q.bin[i] == p.bin[i]);
     CHECK(q.x[0][i] != p.x[0][i]);  // left out
   }
+  // Fields no neighbour reads stay the receiver's within a step.
+  for (int i = 10; i < 30; ++i) CHECK(q.min_ngb_bin[i] == 3);
   CHECK(q.id[9] != p.id[9]);
   CHECK(q.id[30] != p.id[30]);
 }

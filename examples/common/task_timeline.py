@@ -54,19 +54,25 @@ def find_step(outdir, step):
 
 
 def load_tasks(path):
-    """Columns step,task_id,type,cell_i,cell_j,depth,count,thread,start_ns,end_ns as numpy arrays."""
+    """Columns step,task_id,type,cell_i,cell_j,depth,count,thread,start_ns,end_ns[,rank] as numpy arrays.
+
+    With ranks, each (rank, thread) becomes one row: `thread` is renumbered rank by rank."""
     with open(path) as f:
         header = f.readline().strip().split(",")
         rows = [ln.rstrip("\n").split(",") for ln in f if ln.strip()]
     want = ["step", "task_id", "type", "cell_i", "cell_j", "depth", "count", "thread", "start_ns", "end_ns"]
-    if header != want:
-        sys.exit(f"task_timeline.py: {path}: unexpected header {header}, expected {want}")
+    if header not in (want, want + ["rank"]):
+        sys.exit(f"task_timeline.py: {path}: unexpected header {header}, expected {want} (and rank)")
+    want = header
     if not rows:
         sys.exit(f"task_timeline.py: {path} holds no tasks")
     cols = list(zip(*rows))
     d = {}
     for k, name in enumerate(want):
         d[name] = np.array(cols[k]) if name == "type" else np.array(cols[k], dtype=np.int64)
+    if "rank" in d and d["rank"].max() > 0:
+        per_rank = d["thread"].max() + 1
+        d["thread"] = d["rank"] * per_rank + d["thread"]
     return d
 
 
@@ -153,8 +159,11 @@ def _critical_path_toposort(n, w, deps):
 
 def analyse(d, deps, nthreads=None):
     start, end = d["start_ns"], d["end_ns"]
-    dur = end - start
     types = d["type"]
+    # A recv record spans from the moment its cell was ready to the message's unpacking, done
+    # by the communication thread: waiting, not work of the thread that started it.
+    wait = np.where(types == "recv", end - start, 0)
+    dur = np.where(types == "recv", 0, end - start)
     thread = d["thread"]
     t0, t1 = int(start.min()), int(end.max())
     span = t1 - t0
@@ -191,6 +200,9 @@ def analyse(d, deps, nthreads=None):
     m["outside_tasks_ms"] = (capacity - busy_total) * 1e-6
     m["outside_tasks_fraction"] = 1.0 - m["busy_fraction"]
     m["parallelism"] = busy_total / span if span > 0 else 0.0  # mean number of tasks running
+    m["recv_wait_ms"] = float(wait.sum()) * 1e-6
+    m["recv_wait_max_ms"] = float(wait.max()) * 1e-6 if len(wait) else 0.0
+    m["send_fraction"] = float(dur[types == "send"].sum()) / capacity if capacity > 0 else 0.0
 
     # per type
     table = {}
@@ -318,6 +330,10 @@ def report(m):
     print(f"busy_fraction = {m['busy_fraction']:.4f}")
     print(f"outside_tasks_ms = {m['outside_tasks_ms']:.3f}  ({100 * m['outside_tasks_fraction']:.1f}% of threads x span)")
     print(f"parallelism = {m['parallelism']:.3f}  (mean tasks running)")
+    if m["recv_wait_ms"] > 0 or m["send_fraction"] > 0:
+        print(f"send_fraction = {m['send_fraction']:.4f}  (packing and posting halo messages, of threads x span)")
+        print(f"recv_wait_ms = {m['recv_wait_ms']:.3f}  (ready cells waiting for their message, summed; "
+              f"longest {m['recv_wait_max_ms']:.3f} ms)")
     if m["critical_path_ms"] is not None:
         print(f"critical_path_ms = {m['critical_path_ms']:.3f}")
     if m["flux_started_before_last_smooth_end"] is None:

@@ -220,22 +220,24 @@ void RunOutput::log_line(const std::string& line) {
 }
 
 void RunOutput::task_dump(long step, const std::vector<tasks::Task>& tasks,
-                          const std::vector<std::pair<int, int>>& edges, const std::vector<tasks::TaskRecord>& recs) {
+                          const std::vector<std::pair<int, int>>& edges, const std::vector<tasks::TaskRecord>& recs,
+                          const std::vector<int>* rank_of) {
   std::ostringstream stem;
   stem << dump_dir_ << "/tasks_step_" << std::setw(6) << std::setfill('0') << step;
   std::int64_t t0 = recs.empty() ? 0 : recs.front().start_ns;
   for (const auto& r : recs) t0 = std::min(t0, r.start_ns);
   std::ostringstream csv, json, dot, deps;
-  csv << "step,task_id,type,cell_i,cell_j,depth,count,thread,start_ns,end_ns\n";
+  csv << "step,task_id,type,cell_i,cell_j,depth,count,thread,start_ns,end_ns,rank\n";
   json << "{\"displayTimeUnit\":\"ns\",\"traceEvents\":[";
   bool first = true;
   for (const auto& r : recs) {
     const auto& t = tasks[r.task];
     const auto type = tasks::name(t.type);
+    const int rank = rank_of ? (*rank_of)[r.task] : 0;
     csv << step << ',' << r.task << ',' << type << ',' << t.ci << ',' << t.cj << ',' << t.depth << ',' << t.count << ','
-        << r.thread << ',' << (r.start_ns - t0) << ',' << (r.end_ns - t0) << '\n';
+        << r.thread << ',' << (r.start_ns - t0) << ',' << (r.end_ns - t0) << ',' << rank << '\n';
     json << (first ? "" : ",") << "\n{\"name\":\"" << type << "\",\"cat\":\"" << type
-         << "\",\"ph\":\"X\",\"pid\":0,\"tid\":" << r.thread << ",\"ts\":" << std::fixed << std::setprecision(3)
+         << "\",\"ph\":\"X\",\"pid\":" << rank << ",\"tid\":" << r.thread << ",\"ts\":" << std::fixed << std::setprecision(3)
          << (r.start_ns - t0) * 1e-3 << ",\"dur\":" << (r.end_ns - r.start_ns) * 1e-3
          << ",\"args\":{\"task_id\":" << r.task << ",\"cell_i\":" << t.ci << ",\"cell_j\":" << t.cj
          << ",\"depth\":" << t.depth << ",\"count\":" << t.count << "}}";
@@ -247,6 +249,7 @@ void RunOutput::task_dump(long step, const std::vector<tasks::Task>& tasks,
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const auto& t = tasks[k];
     dot << "  t" << k << " [label=\"" << tasks::name(t.type) << "\\n" << t.ci;
+    if (rank_of) dot << " r" << (*rank_of)[k];
     if (t.cj >= 0) dot << "-" << t.cj;
     dot << "\"];\n";
   }

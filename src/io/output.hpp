@@ -31,8 +31,9 @@ class RunOutput {
   void step_row(long step, double time, double dt, const std::vector<long>& active_per_bin, long active,
                 const Totals& t, double wall_ms);
   void snapshot(const Simulation& sim, double time);
+  // `rank_of` gives each task's rank when the tasks of several ranks are dumped together.
   void task_dump(long step, const std::vector<tasks::Task>& tasks, const std::vector<std::pair<int, int>>& edges,
-                 const std::vector<tasks::TaskRecord>& records);
+                 const std::vector<tasks::TaskRecord>& records, const std::vector<int>* rank_of = nullptr);
   void finish(long steps, long updates, double wall_s, std::size_t n, std::size_t bytes_pp, long fallbacks,
               long retries);
   const std::string& directory() const { return dir_; }

@@ -116,10 +116,18 @@ std::vector<int> partition_metis(const Cells& cs, const std::vector<double>& wei
   return owner;
 }
 
+namespace {
+// Within a step only what neighbours read travels (F_HALO), and not x, which does not change.
+bool skipped(const FieldInfo& f, bool all) {
+  if (all) return false;
+  return !(f.flags & F_HALO) || (f.name.size() == 2 && f.name[0] == 'x');
+}
+}  // namespace
+
 std::size_t packed_bytes(const Particles& p, bool positions) {
   std::size_t b = 0;
   p.fields([&](const auto& a, const FieldInfo& f) {
-    if (!positions && f.name.size() == 2 && f.name[0] == 'x') return;
+    if (skipped(f, positions)) return;
     b += sizeof(a[0]) * static_cast<std::size_t>(f.width);
   });
   return b;
@@ -127,7 +135,7 @@ std::size_t packed_bytes(const Particles& p, bool positions) {
 
 void pack_range(const Particles& p, int first, int count, bool positions, std::vector<char>& buf) {
   p.fields([&](const auto& a, const FieldInfo& f) {
-    if (!positions && f.name.size() == 2 && f.name[0] == 'x') return;
+    if (skipped(f, positions)) return;
     if (f.width == 0 || count == 0) return;
     const std::size_t bytes = sizeof(a[0]) * static_cast<std::size_t>(f.width) * count;
     const std::size_t at = buf.size();
@@ -151,7 +159,7 @@ void pack_indices(const Particles& p, const std::vector<std::uint32_t>& idx, std
 
 void unpack_range(Particles& p, int first, int count, bool positions, const char*& at) {
   p.fields([&](auto& a, const FieldInfo& f) {
-    if (!positions && f.name.size() == 2 && f.name[0] == 'x') return;
+    if (skipped(f, positions)) return;
     if (f.width == 0 || count == 0) return;
     const std::size_t bytes = sizeof(a[0]) * static_cast<std::size_t>(f.width) * count;
     std::memcpy(a.data() + static_cast<std::size_t>(first) * f.width, at, bytes);

@@ -34,8 +34,9 @@ std::vector<int> partition_sfc(const Cells& cs, const std::vector<double>& weigh
 // the SFC split where METIS cannot run (one rank, fewer cells than ranks, or a METIS error).
 std::vector<int> partition_metis(const Cells& cs, const std::vector<double>& weight, int nranks);
 
-// Every registered field of particles [first, first+count), appended to `buf`;
-// `positions` false leaves out x (unchanged within a step, and read concurrently by ghosts).
+// Every registered field of particles [first, first+count), appended to `buf`; `positions`
+// false packs only what the pair passes read of a neighbour (FieldFlag F_HALO) and leaves out x
+// (unchanged within a step, and read concurrently by ghosts): the exchanges inside a step.
 void pack_range(const Particles& p, int first, int count, bool positions, std::vector<char>& buf);
 // The same layout for the particles `idx` in that order (unpack_range reads it back).
 void pack_indices(const Particles& p, const std::vector<std::uint32_t>& idx, std::vector<char>& buf);

@@ -261,6 +261,53 @@ void halo_bins(Particles& p, const Cells& cs, const Domain& dom, std::vector<cha
   }
 }
 
+GatheredDump gather_dump(const std::vector<tasks::Task>& tasks, const std::vector<std::pair<int, int>>& edges,
+                         const std::vector<tasks::TaskRecord>& records, const std::vector<const tasks::Pass*>& passes) {
+  std::vector<char> mine;
+  put(mine, static_cast<std::int64_t>(tasks.size()));
+  put(mine, static_cast<std::int64_t>(edges.size()));
+  put(mine, static_cast<std::int64_t>(records.size()));
+  for (const tasks::Task& t : tasks) {
+    put(mine, static_cast<std::int32_t>(t.type.shape));
+    put(mine, static_cast<std::int32_t>(t.type.pass ? t.type.pass->id : -1));
+    for (int v : {t.ci, t.cj, t.pair, t.depth, t.count, t.slot}) put(mine, static_cast<std::int32_t>(v));
+  }
+  for (auto [a, b] : edges) put(mine, std::array<std::int32_t, 2>{a, b});
+  for (const tasks::TaskRecord& r : records) put(mine, r);
+  std::vector<int> sizes;
+  const std::vector<char> all = gather_bytes(mine, 0, &sizes);
+  GatheredDump g;
+  if (!world().root()) return g;
+  std::size_t at_rank = 0;
+  for (std::size_t r = 0; r < sizes.size(); ++r) {
+    const char* at = all.data() + at_rank;
+    const auto nt = take<std::int64_t>(at), ne = take<std::int64_t>(at), nr = take<std::int64_t>(at);
+    const int offset = static_cast<int>(g.tasks.size());
+    for (std::int64_t k = 0; k < nt; ++k) {
+      tasks::Task t;
+      t.type.shape = static_cast<tasks::Shape>(take<std::int32_t>(at));
+      const int id = take<std::int32_t>(at);
+      for (const tasks::Pass* ps : passes)
+        if (ps->id == id) t.type.pass = ps;
+      t.ci = take<std::int32_t>(at), t.cj = take<std::int32_t>(at), t.pair = take<std::int32_t>(at);
+      t.depth = take<std::int32_t>(at), t.count = take<std::int32_t>(at), t.slot = take<std::int32_t>(at);
+      g.tasks.push_back(t);
+      g.rank_of.push_back(static_cast<int>(r));
+    }
+    for (std::int64_t k = 0; k < ne; ++k) {
+      const auto e = take<std::array<std::int32_t, 2>>(at);
+      g.edges.push_back({offset + e[0], offset + e[1]});
+    }
+    for (std::int64_t k = 0; k < nr; ++k) {
+      tasks::TaskRecord rec = take<tasks::TaskRecord>(at);
+      rec.task += offset;
+      g.records.push_back(rec);
+    }
+    at_rank += static_cast<std::size_t>(sizes[r]);
+  }
+  return g;
+}
+
 Particles gather_particles(const Particles& p, const Cells& cs, const Domain& dom) {
   std::vector<char> mine;
   std::int64_t n_own = 0;

@@ -10,6 +10,7 @@
 #include "core/particles.hpp"
 #include "geometry/cells.hpp"
 #include "parallel/domain.hpp"
+#include "tasks/graph.hpp"
 
 namespace vpmhd::parallel {
 
@@ -34,6 +35,17 @@ void halo_bins(Particles& p, const Cells& cs, const Domain& dom, std::vector<cha
 // Rank 0 receives every rank's own particles, in one-rank order (top cell by top cell);
 // the other ranks get an empty set.
 Particles gather_particles(const Particles& p, const Cells& cs, const Domain& dom);
+
+// Every rank's tasks, edges and records of a dumped step on rank 0, task ids offset rank by rank;
+// `passes` names every pass a task may belong to (their addresses differ between processes).
+struct GatheredDump {
+  std::vector<tasks::Task> tasks;
+  std::vector<std::pair<int, int>> edges;
+  std::vector<tasks::TaskRecord> records;
+  std::vector<int> rank_of;
+};
+GatheredDump gather_dump(const std::vector<tasks::Task>& tasks, const std::vector<std::pair<int, int>>& edges,
+                         const std::vector<tasks::TaskRecord>& records, const std::vector<const tasks::Pass*>& passes);
 
 // A particle set with the same field layout and no particles.
 Particles empty_like(const Particles& p);

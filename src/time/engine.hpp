@@ -166,9 +166,12 @@ class Engine final : public Simulation {
     const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
     const bool snap = output_time && (!st_.timeline.finished() || prm_.get_bool("Snapshots.write_final"));
     if (snap) gather();
+    parallel::GatheredDump dump;
+    if (record && dom_.on()) dump = parallel::gather_dump(graph->tasks(), graph->edges(), records_, all_passes());
     if (out_) {
       out_->step_row(st_.steps, st_.timeline.time(), dt, per_bin, active, eos_.totals, ms);
-      if (record) out_->task_dump(st_.steps, graph->tasks(), graph->edges(), records_);
+      if (record && dom_.on()) out_->task_dump(st_.steps, dump.tasks, dump.edges, dump.records, &dump.rank_of);
+      if (record && !dom_.on()) out_->task_dump(st_.steps, graph->tasks(), graph->edges(), records_);
       if (snap) out_->snapshot(*this, st_.timeline.time());
     }
     last_graph_ = std::move(partial);
@@ -374,6 +377,12 @@ class Engine final : public Simulation {
   }
 
   const std::vector<std::vector<int>>* dests() const { return dom_.on() ? &dom_.dests : nullptr; }
+
+  std::vector<const tasks::Pass*> all_passes() const {
+    std::vector<const tasks::Pass*> v{&tasks::pass::density, &tasks::pass::gradient, &tasks::pass::flux};
+    for (const tasks::Pass* x : S::passes(cfg_)) v.push_back(x);
+    return v;
+  }
 
   TimeBins<Dim> time_bins() {
     TimeBins<Dim> b{st_, cells_, global_step_};
