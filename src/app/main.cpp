@@ -1,7 +1,8 @@
 // vpmhd command line: run, restart, check, scenes, info (docs/user_guide.md).
-// Under mpirun every rank runs the same command; only rank 0 prints. A rank that fails on its
-// own (not a parameter error, which all ranks meet alike) prints its error and aborts the job,
-// since the others would wait for it forever.
+// Under mpirun every rank runs the same command; only rank 0 prints. Bad input (2) and a stop
+// by a signal (128 + N, agreed between the ranks at the end of a step) end all ranks alike; a
+// rank that fails on its own (1) prints its error and aborts the job, since the others would
+// wait for it forever.
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -25,12 +26,12 @@ int main(int argc, char** argv) {
   } else {
     std::ostringstream out, err;
     rc = vpmhd::app::main_with_args(args, out, err);
-    if (rc != 0 && rc != 2) {
+    if (rc == 1) {
       std::istringstream lines(err.str());
       for (std::string line; std::getline(lines, line);) std::cerr << "rank " << w.rank << ": " << line << "\n";
     }
   }
-  if (w.on() && rc != 0 && rc != 2) {
+  if (w.on() && rc == 1) {
     std::cerr.flush();
     vpmhd::parallel::abort(rc);
   }

@@ -117,16 +117,23 @@ void publish_checkpoint(const std::string& output_dir, const std::string& path) 
   const std::string dir = checkpoint_directory(output_dir);
   const std::string name = fs::path(path).filename().string();
   write_file_atomically(dir + "/latest", name + "\n");
+  // Older checkpoints go but the one before the newest, with the other ranks' parts
+  // (checkpoint_NNNN.h5.rankR).
   std::vector<std::string> older;
   std::error_code ec;
-  const std::regex ckpt(R"(checkpoint_\d{4,}\.h5)");
+  const std::regex ckpt(R"(checkpoint_\d{4,}\.h5)"), part(R"((checkpoint_\d{4,}\.h5)\.rank\d+)");
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string f = e.path().filename().string();
-    if (std::regex_match(f, ckpt) && f < name) older.push_back(e.path().string());
+    if (std::regex_match(f, ckpt) && f < name) older.push_back(f);
   }
   std::sort(older.begin(), older.end());
-  if (!older.empty()) older.pop_back();  // the one before the newest stays
-  for (const auto& f : older) fs::remove(f, ec);
+  if (!older.empty()) older.pop_back();
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string f = e.path().filename().string();
+    std::smatch m;
+    const std::string base = std::regex_match(f, m, part) ? m[1].str() : f;
+    if (std::binary_search(older.begin(), older.end(), base)) fs::remove(e.path(), ec);
+  }
 }
 
 std::string find_checkpoint(const std::string& arg) {

@@ -20,14 +20,24 @@ Checkpointer::Checkpointer(const config::Params& prm, int dim, const char* schem
   delta_minutes_ = prm.get_double("Restarts.delta_minutes");
 }
 
-bool Checkpointer::due(long steps) {
-  const int sig = signals::take();
+bool Checkpointer::time_up() const {
+  const double minutes = std::chrono::duration<double>(clock::now() - last_).count() / 60.0;
+  return enabled_ && delta_minutes_ > 0 && minutes >= delta_minutes_;
+}
+
+bool Checkpointer::due(long steps, const Agreed* agreed) {
+  int sig = 0;
+  if (agreed) {
+    sig = agreed->signal;
+    if (sig) signals::take();
+  } else {
+    sig = signals::take();
+  }
   if (sig == SIGTERM || sig == SIGINT) stop_signal_ = sig;
   if (sig != 0) return true;
   if (!enabled_) return false;
   if (delta_steps_ > 0 && steps % delta_steps_ == 0) return true;
-  const double minutes = std::chrono::duration<double>(clock::now() - last_).count() / 60.0;
-  return delta_minutes_ > 0 && minutes >= delta_minutes_;
+  return agreed ? agreed->time_up : time_up();
 }
 
 io::CheckpointInfo Checkpointer::next(std::string& path) const {
@@ -46,8 +56,8 @@ io::CheckpointInfo Checkpointer::next(std::string& path) const {
   return c;
 }
 
-void Checkpointer::written(const std::string& path, const io::CheckpointInfo& info) {
-  io::publish_checkpoint(dir_, path);
+void Checkpointer::written(const std::string& path, const io::CheckpointInfo& info, bool publish) {
+  if (publish) io::publish_checkpoint(dir_, path);
   number_ = info.number;
   last_step_ = info.steps;
   last_path_ = path;

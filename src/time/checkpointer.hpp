@@ -20,15 +20,23 @@ class Checkpointer {
   Checkpointer(const config::Params& prm, int dim, const char* scheme);
 
   // After a step: whether a checkpoint is due now. A signal received during the step makes it
-  // due; SIGTERM and SIGINT also set stop_signal().
-  bool due(long steps);
+  // due; SIGTERM and SIGINT also set stop_signal(). With ranks, `agreed` holds the signal any
+  // rank had received and whether any rank's wall-clock interval was up, from the end-of-step
+  // record, so that every rank decides alike.
+  struct Agreed {
+    int signal = 0;
+    bool time_up = false;
+  };
+  bool due(long steps, const Agreed* agreed = nullptr);
+  bool time_up() const;
   int stop_signal() const { return stop_signal_; }
   bool at_end(long steps) const { return enabled_ && steps != last_step_; }  // unless just written
 
   // The next checkpoint's path and its header (parameters, provenance, number).
   io::CheckpointInfo next(std::string& path) const;
-  // Called once the file is complete: points restart/latest at it, drops older ones.
-  void written(const std::string& path, const io::CheckpointInfo& info);
+  // Called once the file is complete: points restart/latest at it, drops older ones (`publish`
+  // false on the ranks other than 0, which only keep count).
+  void written(const std::string& path, const io::CheckpointInfo& info, bool publish = true);
   void resumed_from(int number) { number_ = number; }
 
   // The line printed when a signal stops the run; returns the exit status, 128 + the signal.

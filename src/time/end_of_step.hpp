@@ -30,6 +30,8 @@ struct EndOfStep {
   int bin_gap = 0;
   bool h_capped = false;
   double work_max = 0, work_mean = 0;  // per rank, seconds of task time since the last repartition
+  int signal = 0;                      // a signal any rank received
+  bool checkpoint_time_up = false;     // any rank's Restarts.delta_minutes has passed
   double imbalance() const { return work_mean > 0 ? work_max / work_mean - 1.0 : 0.0; }
 };
 
@@ -44,6 +46,7 @@ struct CellTally {
 struct RankTally {
   std::int64_t fallbacks = 0, retries = 0, woken = 0, bin_gap = 0, h_capped = 0;
   std::int64_t work_ns = 0;  // task time since the last repartition (load balance)
+  std::int64_t signal = 0, checkpoint_time_up = 0;  // what each rank's checkpoint decision rests on
 };
 
 template <int Dim, class S>
@@ -129,6 +132,8 @@ inline EndOfStep combine_tallies(const std::vector<const CellTally*>& cells, con
     e.h_capped = e.h_capped || r.h_capped;
     e.work_max = std::max(e.work_max, 1e-9 * static_cast<double>(r.work_ns));
     e.work_mean += 1e-9 * static_cast<double>(r.work_ns) / static_cast<double>(ranks.size());
+    e.signal = std::max(e.signal, static_cast<int>(r.signal));
+    e.checkpoint_time_up = e.checkpoint_time_up || r.checkpoint_time_up;
   }
   T.fallbacks = e.fallbacks;
   e.v_max = std::sqrt(v2max);

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -186,7 +187,8 @@ class Engine final : public Simulation {
   // Checkpoints between steps when due (time/checkpointer.hpp); SIGTERM and SIGINT end the run
   // after the step they arrived in, with a checkpoint and the status 128 + the signal.
   int run() override {
-    if (resume_ && done()) return ckpt_.finished_message(std::cerr, st_.steps, st_.timeline.time());
+    if (resume_ && done())
+      return parallel::world().root() ? ckpt_.finished_message(std::cerr, st_.steps, st_.timeline.time()) : 0;
     initialise();  // before the output: a run that fails to start leaves the directory as it was
     if (opts_.write_output && parallel::world().root())
       out_ = std::make_unique<io::RunOutput>(prm_, opts_.quiet, Dim, S::name, resume_.get(), opts_.overwrite);
@@ -198,9 +200,12 @@ class Engine final : public Simulation {
     failpoint::reach("start");
     try {
       while (step())
-        if (ckpt_.due(st_.steps)) {
+        if (checkpoint_due()) {
           checkpoint();
-          if (ckpt_.stop_signal()) return ckpt_.stop_message(std::cerr, st_.steps, st_.timeline.time());
+          if (ckpt_.stop_signal()) {
+            if (!parallel::world().root()) return 128 + ckpt_.stop_signal();
+            return ckpt_.stop_message(std::cerr, st_.steps, st_.timeline.time());
+          }
         }
     } catch (const config::ParamError&) {
       throw;
@@ -221,16 +226,18 @@ class Engine final : public Simulation {
     return 0;
   }
 
+  // With ranks, each writes its part (its cells, their halo and its counters; rank r > 0 as
+  // CHECKPOINT.rankR) and rank 0 publishes the set once all are complete.
   std::string checkpoint() override {
-    if (dom_.on()) throw std::runtime_error(multi_rank_checkpoint);
     if (!st_.initialised) initialise();
     std::string path;
     io::CheckpointInfo c = ckpt_.next(path);
     c.wall_seconds = wall_seconds();
     if (out_) c.output = out_->counters();
-    io::write_checkpoint(path, st_, cells_, c, prm_.flat());
+    io::write_checkpoint(rank_part(path, dom_.rank), st_, cells_, c, prm_.flat());
+    parallel::barrier();
     failpoint::reach("publish");
-    ckpt_.written(path, c);
+    ckpt_.written(path, c, parallel::world().root());
     if (out_) out_->message("# checkpoint " + path + " at step " + std::to_string(st_.steps));
     return path;
   }
@@ -238,14 +245,19 @@ class Engine final : public Simulation {
   // The state, the cells and the output counters of the checkpoint; the graph and the
   // end-of-step record are derived from them exactly as the interrupted run derived them.
   void restore(const std::string& path, const io::CheckpointInfo& info) override {
-    if (dom_.on()) throw config::ParamError(multi_rank_checkpoint);
-    io::read_checkpoint(path, st_, cells_);
+    int parts = 1;
+    while (std::filesystem::exists(rank_part(path, parts))) ++parts;
+    if (parts != dom_.size)
+      throw config::ParamError(path + ": written by " + std::to_string(parts) + " rank" + (parts > 1 ? "s" : "") +
+                               "; restart it on as many (mpirun -np " + std::to_string(parts) + ")");
+    io::read_checkpoint(rank_part(path, dom_.rank), st_, cells_);
+    if (dom_.on()) adopt_restored_cells();
     for (int d = 0; d < 3; ++d) cfg_.B0[d] = st_.B0[d];
     if (cfg_.shear.on) {
       cfg_.shear.Lx = st_.box.shear.Lx = st_.box.L[0];
       shear_images(cells_, cfg_.shear);
     }
-    graph_ = tasks::step_graph(cells_, S::passes(cfg_));
+    graph_ = tasks::step_graph(cells_, S::passes(cfg_), {}, own_, dests());
     eos_ = end_of_step();
     ic_ = StartupFields{};
     resume_ = std::make_unique<io::OutputCounters>(info.output);
@@ -410,6 +422,8 @@ class Engine final : public Simulation {
     r.bin_gap = st_.bin_gap;
     r.h_capped = st_.h_capped.load() ? 1 : 0;
     r.work_ns = work_ns_;
+    r.signal = signals::peek();
+    r.checkpoint_time_up = ckpt_.time_up() ? 1 : 0;
     return r;
   }
 
@@ -495,8 +509,31 @@ class Engine final : public Simulation {
     }
   }
 
-  static constexpr const char* multi_rank_checkpoint =
-      "checkpoints and restarts run on one rank only: start the run without mpirun to checkpoint it";
+  static std::string rank_part(const std::string& path, int rank) {
+    return rank == 0 ? path : path + ".rank" + std::to_string(rank);
+  }
+
+  // The decomposition a restored rank continues with: the owners its checkpoint's cells carry.
+  void adopt_restored_cells() {
+    dom_.owner.assign(cells_.n_top, 0);
+    for (int c = 0; c < cells_.n_top; ++c) dom_.owner[c] = cells_.cells[c].owner;
+    dom_.build_lists(cells_);
+    own_.assign(cells_.n_top, 0);
+    std::int64_t n = 0;
+    for (int c = 0; c < cells_.n_top; ++c)
+      if ((own_[c] = dom_.local(c))) n += cells_.cells[c].count;
+    parallel::allreduce_sum_i64(&n, 1);
+    n_global_ = static_cast<std::size_t>(n);
+    distributed_ = true;
+    balanced_at_ = st_.steps;
+    cell_ns_ = std::vector<std::atomic<long long>>(cells_.n_top);
+  }
+
+  bool checkpoint_due() {
+    if (!dom_.on()) return ckpt_.due(st_.steps);
+    const Checkpointer::Agreed a{eos_.signal, eos_.checkpoint_time_up};
+    return ckpt_.due(st_.steps, &a);
+  }
 
   const config::Params prm_;  // a copy: a restarted run's parameters come from its checkpoint
   RunOptions opts_;

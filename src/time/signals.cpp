@@ -35,6 +35,7 @@ Watch::~Watch() {
 }
 
 int take() { return pending.exchange(0); }
+int peek() { return pending.load(); }
 
 const char* name(int sig) {
   switch (sig) {

@@ -16,6 +16,8 @@ class Watch {
 
 // The signal received since the last call (SIGTERM, SIGINT or SIGUSR1), or 0; clears it.
 int take();
+// The same without clearing it (ranks tell each other what they received, then take it).
+int peek();
 
 // "SIGTERM", "SIGINT", "SIGUSR1" or "signal N".
 const char* name(int sig);

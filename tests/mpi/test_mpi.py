@@ -11,6 +11,9 @@ ranks of one thread each, then asserts:
   migration     a uniform flow at an angle, 100 steps on 16 top cells: particles travel several
                 cells (so they change rank), every ParticleID exists exactly once, results equal,
                 also when METIS repartitions on the measured costs at every rebuild it may;
+  restart       checkpoints per rank: a 2-rank run killed (SIGKILL) after its second checkpoint and
+                restarted on 2 ranks ends bitwise as the uninterrupted 1-rank run; a restart on
+                another rank count is refused with exit status 2;
   errors        a bad parameter under mpirun: exit status 2 and one error line, not one per rank.
 """
 import argparse
@@ -48,7 +51,7 @@ def mpirun(np_):
     return cmd
 
 
-def run(name, ranks, sets, threads=None):
+def run(name, ranks, sets, threads=None, env=None, expect=0):
     out = os.path.join(work, name)
     scene = [s.split("=", 1)[1] for s in sets if s.startswith("Scene.name=")][0]
     sets = [s for s in sets if not s.startswith("Scene.name=")]
@@ -56,10 +59,10 @@ def run(name, ranks, sets, threads=None):
     cmd += ["--threads", str(threads if threads else (2 if ranks == 1 else 1))]
     for s in sets + [f'Snapshots.directory="{out}"']:
         cmd += ["--set", s]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    if p.returncode != 0:
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
+    if (p.returncode == 0) != (expect == 0):
         print(p.stdout[-2000:], p.stderr[-2000:])
-    check(p.returncode == 0, f"{name}: exit status {p.returncode}")
+    check((p.returncode == 0) == (expect == 0), f"{name}: exit status {p.returncode}")
     return out
 
 
@@ -153,6 +156,25 @@ elif args.case == "migration":
     check(len(ids) == 1024 and len(np.unique(ids)) == 1024, f"every ParticleID once: {len(np.unique(ids))} of {len(ids)}")
     # 16 top cells of width 1/4: the flow carries every particle across 3 of them along x.
     check(1.3 * t > 3 * 0.25, f"particles travelled {1.3 * t:.2f} along x, 3 cells or more")
+
+elif args.case == "restart":
+    sets = ["Scene.name=orszag_tang_2d", "Scene.resolution=64", "TimeIntegration.max_steps=40",
+            "TimeIntegration.global_step=false", "MHD.scheme=vp", "Restarts.enabled=true", "Restarts.delta_steps=10"]
+    base = run("ckpt-r1t2", 1, sets)
+    env = dict(os.environ, VPMHD_KILL_AT="step:25")
+    cut = run("ckpt-r2t1", 2, sets, env=env, expect=1)
+    parts = sorted(os.listdir(os.path.join(cut, "restart")))
+    check("checkpoint_0002.h5" in parts and "checkpoint_0002.h5.rank1" in parts,
+          f"a checkpoint part per rank: {parts}")
+    p = subprocess.run([args.vpmhd, "restart", cut, "--quiet"], capture_output=True, text=True, timeout=120)
+    check(p.returncode == 2 and "written by 2 ranks" in p.stderr,
+          f"restart on 1 rank of a 2-rank checkpoint: exit {p.returncode}, {p.stderr.strip()[:120]}")
+    p = subprocess.run(mpirun(2) + [args.vpmhd, "restart", cut, "--quiet", "--threads", "1"], capture_output=True,
+                       text=True, timeout=600)
+    if p.returncode:
+        print(p.stdout[-2000:], p.stderr[-2000:])
+    check(p.returncode == 0, f"restart on 2 ranks: exit status {p.returncode}")
+    compare_runs(base, cut, "killed at step 25, restarted from step 20 on 2 ranks, against 1 rank uninterrupted")
 
 elif args.case == "errors":
     cmd = mpirun(2) + [args.vpmhd, "run", "--scene", "orszag_tang_2d", "--set", "Hydro.scheme=sph"]
