@@ -83,6 +83,7 @@ void TaskGraph::run(const std::function<void(const Task&)>& body, bool serial, b
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
       const int id = static_cast<int>(k);
       const bool is_async = async && tasks_[k].type.shape == Shape::recv;
+      const tbb::flow::node_priority_t prio = tasks_[k].urgent ? 1 : tbb::flow::no_priority;
       f->nodes.push_back(std::make_unique<Flow::node_t>(f->g, [this, f, id, is_async](const Flow::msg&) {
         if (is_async) return start_async(f, id);
         if (!f->record) {
@@ -95,7 +96,7 @@ void TaskGraph::run(const std::function<void(const Task&)>& body, bool serial, b
         const int thread = tbb::this_task_arena::current_thread_index();
         std::lock_guard<std::mutex> lock(f->mutex);
         f->records->push_back({id, thread, t0, t1});
-      }));
+      }, prio));
       f->out[k] = f->nodes.back().get();
       if (!is_async) continue;
       f->done_nodes[k] = std::make_unique<Flow::node_t>(f->g, [](const Flow::msg&) {});
@@ -169,6 +170,16 @@ GraphBuilder::GraphBuilder(TaskGraph& g, const Cells& cs, std::vector<char> acti
   });
 }
 
+// SWIFT's lesson: the work whose results other ranks wait for goes first.
+int GraphBuilder::add(Task t) {
+  if (dests_) {
+    const bool a = t.ci >= 0 && local_[t.ci] && !(*dests_)[t.ci].empty();
+    const bool b = t.cj >= 0 && local_[t.cj] && !(*dests_)[t.cj].empty();
+    t.urgent = a || b;
+  }
+  return g_.add(t);
+}
+
 // A pair runs here when both cells hold particles, one of them is active and one is this rank's.
 bool GraphBuilder::runs(const CellPair& pr) const {
   if (cs_.cells[pr.ci].count == 0 || cs_.cells[pr.cj].count == 0) return false;
@@ -182,7 +193,7 @@ std::vector<int> GraphBuilder::per_cell(std::initializer_list<Shape> shapes, con
     if (!which[c]) continue;
     int prev = after.empty() ? -1 : after[c];
     for (Shape s : shapes) {
-      const int t = g_.add({{s, nullptr}, c, -1, -1, 0, cs_.cells[c].count});
+      const int t = add({{s, nullptr}, c, -1, -1, 0, cs_.cells[c].count});
       if (prev >= 0) g_.edge(prev, t);
       prev = t;
     }
@@ -201,12 +212,12 @@ std::vector<int> GraphBuilder::neighbour_pass(const Pass& pass, const std::vecto
   };
   for (int c = 0; c < ntop; ++c) {
     if (!active_[c]) continue;
-    chain(c, g_.add({{Shape::self, &pass}, c, -1, -1, 0, count_of(c)}));
+    chain(c, add({{Shape::self, &pass}, c, -1, -1, 0, count_of(c)}));
   }
   for (int k : order_) {
     const auto& pr = cs_.pairs[k];
     if (!runs(pr)) continue;
-    const int t = g_.add({{Shape::pair, &pass}, pr.ci, pr.cj, k, 0, count_of(pr.ci) + count_of(pr.cj)});
+    const int t = add({{Shape::pair, &pass}, pr.ci, pr.cj, k, 0, count_of(pr.ci) + count_of(pr.cj)});
     chain(pr.ci, t);
     if (pr.cj != pr.ci) chain(pr.cj, t);
     // The pair also needs the other cell's entry task; the chain start gives it only for the
@@ -227,12 +238,12 @@ std::vector<int> GraphBuilder::ghost(const Pass& pass, const std::vector<int>& l
       out[c] = idle[c];
       continue;
     }
-    out[c] = g_.add({{Shape::ghost, &pass}, c, -1, -1, 0, cs_.cells[c].count});
+    out[c] = add({{Shape::ghost, &pass}, c, -1, -1, 0, cs_.cells[c].count});
     g_.edge(last[c], out[c]);
     if (dests_ && !(*dests_)[c].empty()) {
       // The next pass of this cell starts after its send, so that whatever waits on this rank
       // for another's cells has already given them this one's.
-      const int s = g_.add({{Shape::send, &pass}, c, -1, -1, 0, cs_.cells[c].count, slot});
+      const int s = add({{Shape::send, &pass}, c, -1, -1, 0, cs_.cells[c].count, slot});
       g_.edge(out[c], s);
       out[c] = s;
     }

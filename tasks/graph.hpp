@@ -25,6 +25,7 @@ struct Task {
   int depth = 0;
   int count = 0;  // particles touched
   int slot = -1;  // send and recv: which ghost's state (0 density, 1 gradient, 2... scheme passes)
+  bool urgent = false;  // works on a cell other ranks wait for: scheduled before the others
 };
 
 struct TaskRecord {  // one executed task, for the dumps
@@ -91,6 +92,7 @@ class GraphBuilder {
 
  private:
   bool runs(const CellPair& pr) const;
+  int add(Task t);  // marks the tasks on cells that other ranks copy as urgent
   TaskGraph& g_;
   const Cells& cs_;
   std::vector<char> has_active_, local_, active_, needed_;

@@ -65,18 +65,39 @@ struct StepExchange::Impl {
     busy_ns.fetch_add(tasks::now_ns() - t0, std::memory_order_relaxed);
   }
 
-  // Tests receives and sends until every receive is unpacked and every send has left.
+  // Tests receives and sends until every receive is unpacked and every send has left. One
+  // MPI_Testsome per round over the receives still in flight, and a sleep that doubles (to half
+  // a millisecond) while nothing moves, so that the thread takes little from the workers.
   void run_progress() {
     int remaining = static_cast<int>(in.size());
+    std::vector<MPI_Request> flying;  // the receives not yet arrived, and which `in` they are
+    std::vector<int> which;
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      flying.push_back(in[k].req);
+      which.push_back(static_cast<int>(k));
+    }
+    std::vector<int> done_idx(in.size());
     std::vector<MPI_Request> sends;
     std::vector<In*> todo;
+    auto nap = std::chrono::microseconds(10);
     for (;;) {
       bool moved = false;
-      for (In& r : in) {
-        if (r.arrived) continue;
-        int flag = 0;
-        MPI_Test(&r.req, &flag, MPI_STATUS_IGNORE);
-        if (flag) r.arrived = moved = true;
+      if (!flying.empty()) {
+        int n_done = 0;
+        MPI_Testsome(static_cast<int>(flying.size()), flying.data(), &n_done, done_idx.data(), MPI_STATUSES_IGNORE);
+        if (n_done > 0 && n_done != MPI_UNDEFINED) {
+          for (int k = 0; k < n_done; ++k) in[which[done_idx[k]]].arrived = true;
+          std::size_t keep = 0;
+          for (std::size_t k = 0; k < flying.size(); ++k)
+            if (!in[which[k]].arrived) {
+              flying[keep] = flying[k];
+              which[keep] = which[k];
+              ++keep;
+            }
+          flying.resize(keep);
+          which.resize(keep);
+          moved = true;
+        }
       }
       todo.clear();
       bool all_posted = false;
@@ -101,7 +122,12 @@ struct StepExchange::Impl {
       if (!sends.empty()) MPI_Testall(static_cast<int>(sends.size()), sends.data(), &sends_done, MPI_STATUSES_IGNORE);
       if (sends_done) sends.clear();
       if (remaining == 0 && all_posted && sends.empty()) return;
-      if (!moved) std::this_thread::sleep_for(std::chrono::microseconds(20));
+      if (moved) {
+        nap = std::chrono::microseconds(10);
+      } else {
+        std::this_thread::sleep_for(nap);
+        nap = std::min(2 * nap, std::chrono::microseconds(500));
+      }
     }
   }
 };

@@ -326,14 +326,24 @@ class Engine final : public Simulation {
   void report_communication() {
     double share[2] = {comm_.seconds / std::max(wall_seconds(), 1e-30), -comm_.seconds / std::max(wall_seconds(), 1e-30)};
     parallel::allreduce_max(share, 2);
-    std::int64_t traffic[2] = {comm_.bytes, comm_.messages};
-    parallel::allreduce_sum_i64(traffic, 2);
-    if (out_)
-      out_->log_line("# ranks: " + std::to_string(dom_.size) + ", repartitions " + std::to_string(rebalances_) +
-                    "; communication " + std::to_string(100 * share[0]) + " % of the wall time on the busiest rank (" +
-                    std::to_string(-100 * share[1]) + " % on the least); halo tasks sent " +
-                    std::to_string(traffic[0] / std::max<long>(st_.steps, 1)) + " B in " +
-                    std::to_string(traffic[1] / std::max<long>(st_.steps, 1)) + " messages per step");
+    std::int64_t own = 0;
+    for (int c = 0; c < cells_.n_top; ++c)
+      if (own_[c]) own += cells_.cells[c].count;
+    std::int64_t traffic[4] = {comm_.bytes, comm_.messages, own, static_cast<std::int64_t>(st_.p.n) - own};
+    parallel::allreduce_sum_i64(traffic, 4);
+    std::int64_t peers = static_cast<std::int64_t>(dom_.peers.size());
+    parallel::allreduce_max_i64(&peers, 1);
+    const long steps = std::max<long>(st_.steps, 1);
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "# ranks: %d, repartitions %ld; communication %.1f %% of the wall time on the busiest rank (%.1f %% on "
+                  "the least); halo copies %.3f per own particle, at most %ld peers; halo tasks sent %lld B in %lld "
+                  "messages per step",
+                  dom_.size, rebalances_, 100 * share[0], -100 * share[1],
+                  static_cast<double>(traffic[3]) / static_cast<double>(std::max<std::int64_t>(traffic[2], 1)),
+                  static_cast<long>(peers), static_cast<long long>(traffic[0] / steps),
+                  static_cast<long long>(traffic[1] / steps));
+    if (out_) out_->log_line(line);
   }
 
   // The end-of-run word on floors and fallbacks; a warning when more than 1 % of the particles
