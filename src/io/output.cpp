@@ -174,30 +174,48 @@ void RunOutput::step_row(long step, double time, double dt, const std::vector<lo
   if (meter_) meter_->step(step, time, dt, active, wall_ms);
 }
 
-std::vector<Dataset> write_state(const std::string& path, const Simulation& sim, const config::Params& prm, int dim) {
+SnapshotHeader state_header(const Simulation& sim, int dim, long long npart) {
   SnapshotHeader h;
   h.time = sim.time();
   for (int d = 0; d < 3; ++d) h.box[d] = sim.box().L[d];
   h.dimension = dim;
-  h.npart = static_cast<long long>(sim.particles().n);
+  h.npart = npart;
   h.code_version = build::version;
   h.git_revision = build::git_revision;
   h.compiler = build::compiler;
+  return h;
+}
+
+std::vector<std::pair<std::string, std::string>> snapshot_params(const config::Params& prm) {
   auto params = prm.flat();
   params.emplace_back("Kernel:support_over_h", "1");
+  return params;
+}
+
+std::vector<Dataset> write_state(const std::string& path, const Simulation& sim, const config::Params& prm, int dim) {
   std::vector<Dataset> data = sim.export_datasets();
-  write_snapshot(path, h, data, params);
+  write_snapshot(path, state_header(sim, dim, static_cast<long long>(sim.particles().n)), data, snapshot_params(prm));
   return data;
 }
 
-void RunOutput::snapshot(const Simulation& sim, double time) {
+std::string RunOutput::next_snapshot_path() {
   std::ostringstream stem;
   stem << basename_ << '_' << std::setw(4) << std::setfill('0') << snap_count_++;
-  const std::string hdf5 = stem.str() + ".hdf5", path = dir_ + '/' + hdf5;
-  const auto data = write_state(path, sim, prm_, dim_);
+  return dir_ + '/' + stem.str() + ".hdf5";
+}
+
+void RunOutput::snapshot(const Simulation& sim, double time) {
+  const std::string path = next_snapshot_path();
+  snapshot_written(path, time, static_cast<long long>(sim.particles().n), write_state(path, sim, prm_, dim_));
+}
+
+void RunOutput::snapshot_written(const std::string& path, double time, long long npart, std::vector<Dataset> data) {
+  const std::string hdf5 = fs::path(path).filename().string();
+  const std::string stem = hdf5.substr(0, hdf5.size() - 5);
+  for (Dataset& d : data) d.rows = static_cast<std::size_t>(npart);
   // The sidecars name the snapshot relative to themselves: a run directory can be moved.
-  const std::string grid = xdmf_grid(hdf5, time, static_cast<long long>(sim.particles().n), data);
-  write_file_atomically(dir_ + '/' + stem.str() + ".xmf", xdmf_document({grid}, false));
+  const std::string grid = xdmf_grid(hdf5, time, npart, data);
+  write_file_atomically(dir_ + '/' + stem + ".xmf", xdmf_document({grid}, false));
   xdmf_grids_.push_back(grid);
   write_file_atomically(dir_ + '/' + basename_ + "s.xmf", xdmf_document(xdmf_grids_, true));
   if (meter_) {

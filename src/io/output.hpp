@@ -31,6 +31,11 @@ class RunOutput {
   void step_row(long step, double time, double dt, const std::vector<long>& active_per_bin, long active,
                 const Totals& t, double wall_ms);
   void snapshot(const Simulation& sim, double time);
+  // The two halves of snapshot() for a snapshot that all ranks write: the next file's path (its
+  // number taken), and the XDMF sidecars once it is complete (`data` names the datasets and
+  // their columns; `npart` is every rank's particles).
+  std::string next_snapshot_path();
+  void snapshot_written(const std::string& path, double time, long long npart, std::vector<Dataset> data);
   // `rank_of` gives each task's rank when the tasks of several ranks are dumped together.
   void task_dump(long step, const std::vector<tasks::Task>& tasks, const std::vector<std::pair<int, int>>& edges,
                  const std::vector<tasks::TaskRecord>& records, const std::vector<int>* rank_of = nullptr);
@@ -63,6 +68,9 @@ class RunOutput {
 // Write the current state as a snapshot at `path` (temporary name, then rename); returns the
 // /PartType0 datasets written.
 std::vector<Dataset> write_state(const std::string& path, const Simulation& sim, const config::Params& prm, int dim);
+// The header and /Parameters of a snapshot of `sim` holding npart particles.
+SnapshotHeader state_header(const Simulation& sim, int dim, long long npart);
+std::vector<std::pair<std::string, std::string>> snapshot_params(const config::Params& prm);
 
 }  // namespace io
 }  // namespace vpmhd

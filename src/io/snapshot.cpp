@@ -1,6 +1,7 @@
 #include "io/snapshot.hpp"
 
 #include <hdf5.h>
+#include <mpi.h>
 
 #include "core/failpoint.hpp"
 #include "io/h5.hpp"
@@ -85,9 +86,12 @@ void write_header(hid_t file_id, const SnapshotHeader& h, const std::string& fil
   write_string_attr(g, "Compiler", h.compiler, file);
 }
 
-void write_dataset(hid_t group, const Dataset& d, const std::string& file) {
+// `slab`: this rank's rows start at slab->offset of `total` (a collective write), else all rows.
+void write_dataset(hid_t group, const Dataset& d, const std::string& file, const Slab* slab = nullptr,
+                   long long total = 0) {
   const int rank = d.cols == 1 ? 1 : 2;
-  const hsize_t dims[2] = {static_cast<hsize_t>(d.rows), static_cast<hsize_t>(d.cols)};
+  const hsize_t rows = slab ? static_cast<hsize_t>(total) : static_cast<hsize_t>(d.rows);
+  const hsize_t dims[2] = {rows, static_cast<hsize_t>(d.cols)};
   Hid space = check(H5Screate_simple(rank, dims, nullptr), H5Sclose, file, "cannot create the dataspace of " + d.name);
   const std::size_t count = d.rows * d.cols;
 
@@ -110,9 +114,25 @@ void write_dataset(hid_t group, const Dataset& d, const std::string& file) {
   }
   Hid dset = check(H5Dcreate2(group, d.name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
                    file, "cannot create dataset /PartType0/" + d.name);
-  if (count > 0)
-    check(H5Dwrite(dset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf), file,
-          "cannot write dataset /PartType0/" + d.name);
+  if (!slab) {
+    if (count > 0)
+      check(H5Dwrite(dset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf), file,
+            "cannot write dataset /PartType0/" + d.name);
+    return;
+  }
+  // Every rank takes part in the write, one with no rows too.
+  const hsize_t start[2] = {static_cast<hsize_t>(slab->offset), 0}, mine[2] = {d.rows, d.cols};
+  Hid fspace = check(H5Dget_space(dset), H5Sclose, file, "cannot select in " + d.name);
+  Hid mspace = check(H5Screate_simple(rank, mine, nullptr), H5Sclose, file, "cannot create a memory space");
+  if (d.rows > 0) {
+    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, mine, nullptr);
+  } else {
+    H5Sselect_none(fspace);
+    H5Sselect_none(mspace);
+  }
+  Hid xfer = check(H5Pcreate(H5P_DATASET_XFER), H5Pclose, file, "cannot create a transfer list");
+  H5Pset_dxpl_mpio(xfer, H5FD_MPIO_COLLECTIVE);
+  check(H5Dwrite(dset, mem_type, mspace, fspace, xfer, buf), file, "cannot write dataset /PartType0/" + d.name);
 }
 
 void validate(const std::string& path, const SnapshotHeader& h, const std::vector<Dataset>& data,
@@ -341,19 +361,20 @@ double CodeUnits::magnetic_gauss() {
   return std::sqrt(4.0 * std::numbers::pi * mass_g / (length_cm * time_s * time_s));
 }
 
-void write_snapshot(const std::string& path, const SnapshotHeader& h, const std::vector<Dataset>& particle_data,
-                    const std::vector<std::pair<std::string, std::string>>& params) {
-  validate(path, h, particle_data, params);
+namespace {
+void write_file(const std::string& path, const SnapshotHeader& h, const std::vector<Dataset>& particle_data,
+                const std::vector<std::pair<std::string, std::string>>& params, const Slab* slab) {
   const std::string tmp = temporary_name(path);
   ErrorPrintingOff quiet;
   try {
-    Hid file =
-        check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, path, "cannot create " + tmp);
+    Hid fapl = check(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, path, "cannot create a file access list");
+    if (slab) H5Pset_fapl_mpio(fapl, MPI_COMM_WORLD, MPI_INFO_NULL);
+    Hid file = check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose, path, "cannot create " + tmp);
     write_header(file, h, path);
     {
       Hid g = check(H5Gcreate2(file, "PartType0", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path,
                     "cannot create group /PartType0");
-      for (const Dataset& d : particle_data) write_dataset(g, d, path);
+      for (const Dataset& d : particle_data) write_dataset(g, d, path, slab, h.npart);
     }
     failpoint::reach("snapshot");
     {
@@ -371,12 +392,34 @@ void write_snapshot(const std::string& path, const SnapshotHeader& h, const std:
     }
     if (H5Fflush(file, H5F_SCOPE_LOCAL) < 0) fail(path, "cannot flush " + tmp);
     if (!file.close()) fail(path, "cannot close " + tmp);
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    int rank = 0;
+    if (slab) MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    if (rank == 0 && std::rename(tmp.c_str(), path.c_str()) != 0)
       throw std::runtime_error(path + ": cannot rename " + tmp + ": " + std::strerror(errno));
+    if (slab) MPI_Barrier(MPI_COMM_WORLD);
   } catch (...) {
     std::remove(tmp.c_str());  // the file handle is closed by now (stack unwound)
     throw;
   }
+}
+}  // namespace
+
+void write_snapshot(const std::string& path, const SnapshotHeader& h, const std::vector<Dataset>& particle_data,
+                    const std::vector<std::pair<std::string, std::string>>& params) {
+  validate(path, h, particle_data, params);
+  write_file(path, h, particle_data, params, nullptr);
+}
+
+void write_snapshot_collective(const std::string& path, const SnapshotHeader& h, const std::vector<Dataset>& particle_data,
+                               const std::vector<std::pair<std::string, std::string>>& params, const Slab& slab) {
+  SnapshotHeader mine = h;
+  mine.npart = particle_data.empty() ? 0 : static_cast<long long>(particle_data.front().rows);
+  validate(path, mine, particle_data, params);
+  if (slab.offset < 0 || slab.offset + mine.npart > h.npart)
+    throw std::runtime_error(path + ": cannot write snapshot: rows [" + std::to_string(slab.offset) + ", " +
+                             std::to_string(slab.offset + mine.npart) + ") outside the " + std::to_string(h.npart) +
+                             " particles");
+  write_file(path, h, particle_data, params, &slab);
 }
 
 SnapshotHeader read_snapshot_header(const std::string& path) {

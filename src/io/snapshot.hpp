@@ -60,6 +60,16 @@ struct SnapshotHeader {
 void write_snapshot(const std::string& path, const SnapshotHeader& h, const std::vector<Dataset>& particle_data,
                     const std::vector<std::pair<std::string, std::string>>& params);
 
+// With ranks: every rank calls this with the same path, header (npart: all ranks' particles),
+// dataset names and columns and parameters, and its own rows, which go to rows
+// [offset, offset + rows) of each dataset; the file is written collectively with parallel HDF5
+// (MPI-IO) under the temporary name, and rank 0 renames it once all have closed it.
+struct Slab {
+  long long offset = 0;
+};
+void write_snapshot_collective(const std::string& path, const SnapshotHeader& h, const std::vector<Dataset>& particle_data,
+                               const std::vector<std::pair<std::string, std::string>>& params, const Slab& slab);
+
 struct Snapshot {
   SnapshotHeader header;
   std::map<std::string, Dataset> data;        // every /PartType0 dataset, by name

@@ -92,6 +92,20 @@ void broadcast(std::vector<int>& v, int root) {
   MPI_Bcast(v.data(), n, MPI_INT, root, MPI_COMM_WORLD);
 }
 
+void broadcast(std::string& s, int root) {
+  if (!g_world.on()) return;
+  std::vector<int> v(s.begin(), s.end());
+  broadcast(v, root);
+  s.assign(v.begin(), v.end());
+}
+
+long long exclusive_sum(long long v) {
+  if (!g_world.on()) return 0;
+  long long before = 0;
+  check(MPI_Exscan(&v, &before, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD), "MPI_Exscan");
+  return g_world.rank == 0 ? 0 : before;
+}
+
 std::vector<char> allgather_bytes(const std::vector<char>& mine, std::vector<int>* counts_out) {
   if (!g_world.on()) {
     if (counts_out) *counts_out = {static_cast<int>(mine.size())};

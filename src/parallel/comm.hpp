@@ -30,6 +30,9 @@ void allreduce_min_i64(std::int64_t* v, int n);
 void allreduce_sum_i64(std::int64_t* v, int n);
 void allreduce_max_i64(std::int64_t* v, int n);
 void broadcast(std::vector<int>& v, int root);
+void broadcast(std::string& s, int root);
+// The sum of `v` over the ranks before this one.
+long long exclusive_sum(long long v);
 // Every rank's bytes, concatenated in rank order, on every rank; `counts` returns each rank's size.
 std::vector<char> allgather_bytes(const std::vector<char>& mine, std::vector<int>* counts = nullptr);
 // Every rank's bytes on rank `root` (empty elsewhere), concatenated in rank order.

@@ -308,49 +308,17 @@ GatheredDump gather_dump(const std::vector<tasks::Task>& tasks, const std::vecto
   return g;
 }
 
-Particles gather_particles(const Particles& p, const Cells& cs, const Domain& dom) {
-  std::vector<char> mine;
-  std::int64_t n_own = 0;
+Particles own_particles(const Particles& p, const Cells& cs, const Domain& dom) {
+  std::vector<std::uint32_t> idx;
   for (int c = 0; c < cs.n_top; ++c)
-    if (dom.local(c) && cs.cells[c].count > 0) n_own++;
-  put(mine, n_own);
-  for (int c = 0; c < cs.n_top; ++c)
-    if (dom.local(c) && cs.cells[c].count > 0) {
-      put(mine, static_cast<std::int32_t>(c));
-      put(mine, static_cast<std::int32_t>(cs.cells[c].count));
-    }
-  for (int c = 0; c < cs.n_top; ++c)
-    if (dom.local(c) && cs.cells[c].count > 0) pack_range(p, cs.cells[c].first, cs.cells[c].count, true, mine);
-  std::vector<int> sizes;
-  const std::vector<char> all = gather_bytes(mine, 0, &sizes);
+    if (dom.local(c))
+      for (int k = 0; k < cs.cells[c].count; ++k) idx.push_back(static_cast<std::uint32_t>(cs.cells[c].first + k));
+  std::vector<char> buf;
+  pack_indices(p, idx, buf);
   Particles q = empty_like(p);
-  if (!world().root()) return q;
-  std::vector<std::int64_t> count(cs.n_top, 0);
-  std::size_t at_rank = 0;
-  for (int size : sizes) {
-    const char* at = all.data() + at_rank;
-    const auto k = take<std::int64_t>(at);
-    for (std::int64_t j = 0; j < k; ++j) {
-      const int c = take<std::int32_t>(at);
-      count[c] = take<std::int32_t>(at);
-    }
-    at_rank += static_cast<std::size_t>(size);
-  }
-  std::vector<std::int64_t> first(cs.n_top + 1, 0);
-  for (int c = 0; c < cs.n_top; ++c) first[c + 1] = first[c] + count[c];
-  q.resize(static_cast<std::size_t>(first[cs.n_top]));
-  at_rank = 0;
-  for (int size : sizes) {
-    const char* at = all.data() + at_rank;
-    const auto k = take<std::int64_t>(at);
-    std::vector<std::pair<int, int>> cells;
-    for (std::int64_t j = 0; j < k; ++j) {
-      const int c = take<std::int32_t>(at);
-      cells.push_back({c, take<std::int32_t>(at)});
-    }
-    for (auto [c, n] : cells) unpack_range(q, static_cast<int>(first[c]), n, true, at);
-    at_rank += static_cast<std::size_t>(size);
-  }
+  q.resize(idx.size());
+  const char* at = buf.data();
+  unpack_range(q, 0, static_cast<int>(idx.size()), true, at);
   return q;
 }
 

@@ -32,9 +32,8 @@ void halo_full(Particles& p, Cells& cs, const Domain& dom);
 // Bins and the integer times (and `src`, the limiter's sweep flags, when given), from the owners.
 void halo_bins(Particles& p, const Cells& cs, const Domain& dom, std::vector<char>* src);
 
-// Rank 0 receives every rank's own particles, in one-rank order (top cell by top cell);
-// the other ranks get an empty set.
-Particles gather_particles(const Particles& p, const Cells& cs, const Domain& dom);
+// This rank's own particles (no halo), top cell by top cell.
+Particles own_particles(const Particles& p, const Cells& cs, const Domain& dom);
 
 // Every rank's tasks, edges and records of a dumped step on rank 0, task ids offset rank by rank;
 // `passes` names every pass a task may belong to (their addresses differ between processes).

@@ -166,15 +166,14 @@ class Engine final : public Simulation {
     }
     const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
     const bool snap = output_time && (!st_.timeline.finished() || prm_.get_bool("Snapshots.write_final"));
-    if (snap) gather();
     parallel::GatheredDump dump;
     if (record && dom_.on()) dump = parallel::gather_dump(graph->tasks(), graph->edges(), records_, all_passes());
     if (out_) {
       out_->step_row(st_.steps, st_.timeline.time(), dt, per_bin, active, eos_.totals, ms);
       if (record && dom_.on()) out_->task_dump(st_.steps, dump.tasks, dump.edges, dump.records, &dump.rank_of);
       if (record && !dom_.on()) out_->task_dump(st_.steps, graph->tasks(), graph->edges(), records_);
-      if (snap) out_->snapshot(*this, st_.timeline.time());
     }
+    if (snap) snapshot_now();
     last_graph_ = std::move(partial);
     // A floor hides a failure of positivity; with Hydro.floor_policy=stop it ends the run.
     if (floor_stop_ && eos_.totals.floored > 0)
@@ -190,12 +189,10 @@ class Engine final : public Simulation {
     if (resume_ && done())
       return parallel::world().root() ? ckpt_.finished_message(std::cerr, st_.steps, st_.timeline.time()) : 0;
     initialise();  // before the output: a run that fails to start leaves the directory as it was
-    if (opts_.write_output && parallel::world().root())
+    writing_ = opts_.write_output;
+    if (writing_ && parallel::world().root())
       out_ = std::make_unique<io::RunOutput>(prm_, opts_.quiet, Dim, S::name, resume_.get(), opts_.overwrite);
-    if (opts_.write_output && !resume_ && prm_.get_bool("Snapshots.write_initial")) {
-      gather();
-      if (out_) out_->snapshot(*this, st_.timeline.time());
-    }
+    if (!resume_ && prm_.get_bool("Snapshots.write_initial")) snapshot_now();
     signals::Watch watch;
     failpoint::reach("start");
     try {
@@ -212,12 +209,11 @@ class Engine final : public Simulation {
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(std::string(e.what()) + crash_record());
     }
-    const bool final_snap = opts_.write_output && max_steps_ > 0 && st_.steps >= max_steps_ &&
-                            !st_.timeline.finished() && prm_.get_bool("Snapshots.write_final");
-    if (final_snap) gather();
+    const bool final_snap = max_steps_ > 0 && st_.steps >= max_steps_ && !st_.timeline.finished() &&
+                            prm_.get_bool("Snapshots.write_final");
+    if (final_snap) snapshot_now();
     if (dom_.on()) report_communication();
     if (out_) {
-      if (final_snap) out_->snapshot(*this, st_.timeline.time());
       out_->finish(st_.steps, st_.updates, wall_seconds(), static_cast<std::size_t>(eos_.n),
                    st_.p.bytes_per_particle(), riemann_fallbacks(), riemann_retries());
     }
@@ -268,8 +264,8 @@ class Engine final : public Simulation {
     if (dom_.on()) return eos_.totals;  // a collective: the last step's
     return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally()).totals;
   }
-  // With ranks, on rank 0, every rank's particles as gathered for the last snapshot.
-  const Particles& particles() const override { return dom_.on() ? gathered_ : st_.p; }
+  // With ranks, this rank's own particles and its halo copies.
+  const Particles& particles() const override { return st_.p; }
   const Box& box() const override { return st_.box; }
   double time() const override { return st_.timeline.time(); }
   long steps_done() const override { return st_.steps; }
@@ -444,9 +440,23 @@ class Engine final : public Simulation {
     return parallel::end_of_step_all<Dim, S>(st_.p, cfg_, cells_, own_, rank_tally());
   }
 
-  // Rank 0 collects every rank's particles for a snapshot (all ranks call it).
-  void gather() {
-    if (dom_.on()) gathered_ = parallel::gather_particles(st_.p, cells_, dom_);
+  // A snapshot of the current state, when the run writes output. With ranks all ranks call it:
+  // each writes its own particles' rows of one file collectively (io::write_snapshot_collective),
+  // in rank order, cell by cell within a rank; rank 0 names the file and writes the sidecars.
+  void snapshot_now() {
+    if (!writing_) return;
+    if (!dom_.on()) {
+      if (out_) out_->snapshot(*this, st_.timeline.time());
+      return;
+    }
+    std::string path = out_ ? out_->next_snapshot_path() : std::string();
+    parallel::broadcast(path, 0);
+    const Particles own = parallel::own_particles(st_.p, cells_, dom_);
+    const std::vector<io::Dataset> data = vpmhd::export_datasets<Dim, S>(own, st_.box, cfg_);
+    const long long offset = parallel::exclusive_sum(static_cast<long long>(own.n));
+    const io::SnapshotHeader h = io::state_header(*this, Dim, static_cast<long long>(n_global_));
+    io::write_snapshot_collective(path, h, data, io::snapshot_params(prm_), io::Slab{offset});
+    if (out_) out_->snapshot_written(path, st_.timeline.time(), h.npart, data);
   }
 
   double min_cell_width() const {
@@ -567,7 +577,7 @@ class Engine final : public Simulation {
   std::int64_t work_ns_ = 0;
   std::vector<std::atomic<long long>> cell_ns_;  // own cells' task time since the last repartition
   std::size_t n_global_ = 0;
-  Particles gathered_;
+  bool writing_ = false;  // run() writes output (every rank knows, rank 0 holds the writer)
   std::vector<tasks::TaskRecord> records_;
   double hcap_ = 0;
   // Fixed by the parameters.
