@@ -501,7 +501,15 @@ class Engine final : public Simulation {
         runner.execute(P, t);
       } else {
         const std::int64_t t0 = tasks::now_ns();
-        runner.execute(P, t);
+        try {
+          runner.execute(P, t);
+        } catch (const std::exception& e) {
+          // The other ranks wait for this one's messages, and its graph for theirs: a task that
+          // fails on one rank ends the job here, with the rank and the step named.
+          std::cerr << "rank " << dom_.rank << ": vpmhd: " << e.what() << " (step " << st_.steps + 1
+                    << ", t=" << st_.timeline.time() << ", MHD.scheme=" << S::name << ")" << std::endl;
+          parallel::abort(1);
+        }
         charge(t, tasks::now_ns() - t0, work);
       }
     };

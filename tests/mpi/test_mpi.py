@@ -14,7 +14,8 @@ ranks of one thread each, then asserts:
   restart       checkpoints per rank: a 2-rank run killed (SIGKILL) after its second checkpoint and
                 restarted on 2 ranks ends bitwise as the uninterrupted 1-rank run; a restart on
                 another rank count is refused with exit status 2;
-  errors        a bad parameter under mpirun: exit status 2 and one error line, not one per rank.
+  errors        a bad parameter under mpirun: exit status 2 and one error line, not one per rank;
+                a task that fails inside a step ends the job with the rank named, without a hang.
 """
 import argparse
 import csv
@@ -182,6 +183,17 @@ elif args.case == "errors":
     lines = [l for l in p.stderr.splitlines() if "Hydro.scheme" in l]
     check(p.returncode == 2, f"bad parameter under mpirun: exit status {p.returncode}")
     check(len(lines) == 1, f"one error line, not one per rank: {lines}")
+    # A failure inside a step's task ends the job instead of leaving the other ranks waiting.
+    cmd = mpirun(2) + [args.vpmhd, "run", "--scene", "orszag_tang_2d", "--quiet", "--threads", "1", "--set",
+                       "Scene.resolution=32", "--set", "Kernel.h_max_iterations=1", "--set",
+                       f'Snapshots.directory="{os.path.join(work, "fails")}"']
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        ended, rc, err = True, p.returncode, p.stderr
+    except subprocess.TimeoutExpired:
+        ended, rc, err = False, None, ""
+    check(ended and rc != 0, f"a task failing under mpirun ends the job: exit status {rc}")
+    check("did not converge" in err and "rank " in err, "the failing rank names itself and the failure")
 else:
     sys.exit(f"unknown case {args.case}")
 
