@@ -8,6 +8,16 @@
 
 namespace vpmhd {
 
+// f(cell) on a cell and every cell of its tree, parent before children (the order in which
+// the halo exchanges pack and unpack a tree's bounds).
+template <class F>
+void visit_tree(const Cells& cs, int c, F&& f) {
+  f(c);
+  const Cell& C = cs.cells[c];
+  if (!C.leaf())
+    for (int o = 0; o < C.n_children; ++o) visit_tree(cs, C.child_first + o, f);
+}
+
 template <int Dim>
 inline double box_distance2(const Cell& a, const Cell& b, const std::array<double, 3>& shift) {
   double d2 = 0;

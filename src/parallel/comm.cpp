@@ -25,6 +25,14 @@ bool launched_by_mpirun() {
 void check(int rc, const char* what) {
   if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("MPI error in ") + what);
 }
+
+// Where each rank's part starts in a concatenation of parts of `counts` bytes; the last entry
+// is the total.
+std::vector<int> displacements(const std::vector<int>& counts) {
+  std::vector<int> displ(counts.size() + 1, 0);
+  for (std::size_t r = 0; r < counts.size(); ++r) displ[r + 1] = displ[r] + counts[r];
+  return displ;
+}
 }  // namespace
 
 const Comm& world() { return g_world; }
@@ -111,12 +119,11 @@ std::vector<char> allgather_bytes(const std::vector<char>& mine, std::vector<int
     if (counts_out) *counts_out = {static_cast<int>(mine.size())};
     return mine;
   }
-  const int P = g_world.size;
   int n = static_cast<int>(mine.size());
-  std::vector<int> counts(P), displ(P, 0);
+  std::vector<int> counts(g_world.size);
   check(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD), "MPI_Allgather");
-  for (int r = 1; r < P; ++r) displ[r] = displ[r - 1] + counts[r - 1];
-  std::vector<char> all(static_cast<std::size_t>(displ[P - 1] + counts[P - 1]));
+  const std::vector<int> displ = displacements(counts);
+  std::vector<char> all(static_cast<std::size_t>(displ.back()));
   check(MPI_Allgatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), displ.data(), MPI_BYTE, MPI_COMM_WORLD),
         "MPI_Allgatherv");
   if (counts_out) *counts_out = counts;
@@ -128,15 +135,12 @@ std::vector<char> gather_bytes(const std::vector<char>& mine, int root, std::vec
     if (counts_out) *counts_out = {static_cast<int>(mine.size())};
     return mine;
   }
-  const int P = g_world.size;
   int n = static_cast<int>(mine.size());
-  std::vector<int> counts(P), displ(P, 0);
+  std::vector<int> counts(g_world.size);
   check(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, root, MPI_COMM_WORLD), "MPI_Gather");
+  const std::vector<int> displ = displacements(counts);  // read on the root only
   std::vector<char> all;
-  if (g_world.rank == root) {
-    for (int r = 1; r < P; ++r) displ[r] = displ[r - 1] + counts[r - 1];
-    all.resize(static_cast<std::size_t>(displ[P - 1] + counts[P - 1]));
-  }
+  if (g_world.rank == root) all.resize(static_cast<std::size_t>(displ.back()));
   check(MPI_Gatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), displ.data(), MPI_BYTE, root,
                     MPI_COMM_WORLD),
         "MPI_Gatherv");
@@ -147,14 +151,11 @@ std::vector<char> gather_bytes(const std::vector<char>& mine, int root, std::vec
 std::vector<std::vector<char>> alltoall_bytes(const std::vector<std::vector<char>>& out) {
   const int P = g_world.size;
   if (!g_world.on()) return out;
-  std::vector<int> sc(P), rc(P), sd(P, 0), rd(P, 0);
+  std::vector<int> sc(P), rc(P);
   for (int r = 0; r < P; ++r) sc[r] = static_cast<int>(out[r].size());
   check(MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, MPI_COMM_WORLD), "MPI_Alltoall");
-  for (int r = 1; r < P; ++r) {
-    sd[r] = sd[r - 1] + sc[r - 1];
-    rd[r] = rd[r - 1] + rc[r - 1];
-  }
-  std::vector<char> sbuf(static_cast<std::size_t>(sd[P - 1] + sc[P - 1])), rbuf(static_cast<std::size_t>(rd[P - 1] + rc[P - 1]));
+  const std::vector<int> sd = displacements(sc), rd = displacements(rc);
+  std::vector<char> sbuf(static_cast<std::size_t>(sd.back())), rbuf(static_cast<std::size_t>(rd.back()));
   for (int r = 0; r < P; ++r) std::copy(out[r].begin(), out[r].end(), sbuf.begin() + sd[r]);
   check(MPI_Alltoallv(sbuf.data(), sc.data(), sd.data(), MPI_BYTE, rbuf.data(), rc.data(), rd.data(), MPI_BYTE,
                       MPI_COMM_WORLD),

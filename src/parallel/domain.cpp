@@ -1,5 +1,7 @@
 #include "parallel/domain.hpp"
 
+#include "geometry/walk.hpp"
+
 #include <metis.h>
 
 #include <algorithm>
@@ -167,29 +169,12 @@ void unpack_range(Particles& p, int first, int count, bool positions, const char
   });
 }
 
-namespace {
-template <class F>
-void walk_tree(const Cells& cs, int c, F&& f) {
-  f(c);
-  const Cell& C = cs.cells[c];
-  if (!C.leaf())
-    for (int o = 0; o < C.n_children; ++o) walk_tree(cs, C.child_first + o, f);
-}
-}  // namespace
-
 void pack_tree_hmax(const Cells& cs, int top, std::vector<char>& buf) {
-  walk_tree(cs, top, [&](int c) {
-    const std::size_t at = buf.size();
-    buf.resize(at + sizeof(double));
-    std::memcpy(buf.data() + at, &cs.cells[c].hmax, sizeof(double));
-  });
+  visit_tree(cs, top, [&](int c) { put(buf, cs.cells[c].hmax); });
 }
 
 void unpack_tree_hmax(Cells& cs, int top, const char*& at) {
-  walk_tree(cs, top, [&](int c) {
-    std::memcpy(&cs.cells[c].hmax, at, sizeof(double));
-    at += sizeof(double);
-  });
+  visit_tree(cs, top, [&](int c) { cs.cells[c].hmax = take<double>(at); });
 }
 
 }  // namespace vpmhd::parallel

@@ -5,6 +5,7 @@
 // its cells, run in one-rank order on exact copies of the foreign particles, so each rank
 // computes for its own particles what a one-rank run computes, bit for bit.
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "core/particles.hpp"
@@ -44,6 +45,21 @@ void pack_indices(const Particles& p, const std::vector<std::uint32_t>& idx, std
 void unpack_range(Particles& p, int first, int count, bool positions, const char*& at);
 // The bytes pack_range writes per particle.
 std::size_t packed_bytes(const Particles& p, bool positions);
+
+// A trivially copyable value appended to / read from (and `at` advanced past) a byte buffer.
+template <class T>
+void put(std::vector<char>& b, const T& v) {
+  const std::size_t at = b.size();
+  b.resize(at + sizeof(T));
+  std::memcpy(b.data() + at, &v, sizeof(T));
+}
+template <class T>
+T take(const char*& at) {
+  T v;
+  std::memcpy(&v, at, sizeof(T));
+  at += sizeof(T);
+  return v;
+}
 
 // The hmax of every cell of a top cell's tree, in walk order (the ghosts refresh them).
 void pack_tree_hmax(const Cells& cs, int top, std::vector<char>& buf);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "geometry/walk.hpp"
 #include "parallel/comm.hpp"
 
 namespace vpmhd::parallel {
@@ -22,28 +23,6 @@ Particles empty_like(const Particles& p) {
 }
 
 namespace {
-
-template <class T>
-void put(std::vector<char>& b, const T& v) {
-  const std::size_t at = b.size();
-  b.resize(at + sizeof(T));
-  std::memcpy(b.data() + at, &v, sizeof(T));
-}
-template <class T>
-T take(const char*& at) {
-  T v;
-  std::memcpy(&v, at, sizeof(T));
-  at += sizeof(T);
-  return v;
-}
-
-template <class F>
-void walk_tree(const Cells& cs, int c, F&& f) {
-  f(c);
-  const Cell& C = cs.cells[c];
-  if (!C.leaf())
-    for (int o = 0; o < C.n_children; ++o) walk_tree(cs, C.child_first + o, f);
-}
 
 // The own cells' particles followed by the received halo cells' (unpacked from `in`), then
 // sorted into cells again: the halo arrives in its owner's order, which the stable sort keeps.
@@ -207,7 +186,7 @@ void halo_full(Particles& p, Cells& cs, const Domain& dom) {
   for (std::size_t q = 0; q < dom.peers.size(); ++q)
     for (int c : dom.send_cells[q]) {
       pack_range(p, cs.cells[c].first, cs.cells[c].count, true, out[q]);
-      walk_tree(cs, c, [&](int s) {
+      visit_tree(cs, c, [&](int s) {
         put(out[q], cs.cells[s].lo);
         put(out[q], cs.cells[s].hi);
         put(out[q], cs.cells[s].hmax);
@@ -218,7 +197,7 @@ void halo_full(Particles& p, Cells& cs, const Domain& dom) {
     const char* at = in[q].data();
     for (int c : dom.recv_cells[q]) {
       unpack_range(p, cs.cells[c].first, cs.cells[c].count, true, at);
-      walk_tree(cs, c, [&](int s) {
+      visit_tree(cs, c, [&](int s) {
         cs.cells[s].lo = take<std::array<double, 3>>(at);
         cs.cells[s].hi = take<std::array<double, 3>>(at);
         cs.cells[s].hmax = take<double>(at);

@@ -9,19 +9,10 @@
 #include <thread>
 #include <unordered_map>
 
+#include "geometry/walk.hpp"
 #include "parallel/mpi_comms.hpp"
 
 namespace vpmhd::parallel {
-
-namespace {
-int tree_size(const Cells& cs, int c) {
-  const Cell& C = cs.cells[c];
-  int n = 1;
-  if (!C.leaf())
-    for (int o = 0; o < C.n_children; ++o) n += tree_size(cs, C.child_first + o);
-  return n;
-}
-}  // namespace
 
 struct StepExchange::Impl {
   struct In {
@@ -31,7 +22,7 @@ struct StepExchange::Impl {
     bool arrived = false, ready = false, done = false;
     tasks::TaskGraph::Done cb;
   };
-  Impl(const Domain& d, Particles& pp, Cells& c, bool a) : dom(d), p(pp), cs(c), comm(step_comm()), async(a) {}
+  Impl(const Domain& d, Particles& pp, Cells& c) : dom(d), p(pp), cs(c), comm(step_comm()) {}
   const Domain& dom;
   Particles& p;
   Cells& cs;
@@ -44,7 +35,6 @@ struct StepExchange::Impl {
   std::vector<MPI_Request> posted;           // sends handed over by send tasks
   int sends_expected = 0, sends_posted = 0;
   std::thread progress;
-  bool async = false;
   std::atomic<long long> busy_ns{0};
 
   long long key(const tasks::Task& t) const { return static_cast<long long>(t.slot) * cs.n_top + t.ci; }
@@ -134,7 +124,7 @@ struct StepExchange::Impl {
 
 StepExchange::StepExchange(const Domain& dom, Particles& p, Cells& cs, const std::vector<tasks::Task>& tasks,
                            bool async)
-    : impl_(std::make_unique<Impl>(dom, p, cs, async)) {
+    : impl_(std::make_unique<Impl>(dom, p, cs)) {
   Impl& m = *impl_;
   const std::size_t per_particle = packed_bytes(p, false);
   for (const tasks::Task& t : tasks) {
@@ -146,7 +136,9 @@ StepExchange::StepExchange(const Domain& dom, Particles& p, Cells& cs, const std
     if (t.type.shape != tasks::Shape::recv) continue;
     Impl::In r;
     r.cell = t.ci;
-    r.buf.resize(per_particle * cs.cells[t.ci].count + sizeof(double) * tree_size(cs, t.ci));
+    std::size_t tree = 0;
+    visit_tree(cs, t.ci, [&](int) { ++tree; });
+    r.buf.resize(per_particle * cs.cells[t.ci].count + sizeof(double) * tree);
     m.in_of[m.key(t)] = static_cast<int>(m.in.size());
     m.in.push_back(std::move(r));
   }
