@@ -4,10 +4,13 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <set>
 
 #include "harness.hpp"
+#include "core/exact_sum.hpp"
 #include "parallel/domain.hpp"
 
 using namespace vpmhd;
@@ -110,4 +113,53 @@ TEST_CASE("a cell's particles packed and unpacked are the same bits, positions l
   for (int i = 10; i < 30; ++i) CHECK(q.min_ngb_bin[i] == 3);
   CHECK(q.id[9] != p.id[9]);
   CHECK(q.id[30] != p.id[30]);
+}
+
+TEST_CASE("exact sums do not depend on the order or the split of the terms and round once", "[unit][parallel]") {
+  // Terms over 600 decades and both signs, with cancellations a rounded sum loses entirely.
+  std::vector<double> x;
+  std::uint64_t s = 12345;
+  auto next = [&] {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(s >> 11) / 9007199254740992.0;
+  };
+  for (int k = 0; k < 3000; ++k) x.push_back((next() - 0.5) * std::ldexp(1.0, static_cast<int>(next() * 2000) - 1000));
+  x.push_back(1e300);
+  x.push_back(1.0);
+  x.push_back(-1e300);
+  x.push_back(std::ldexp(1.0, -1074));  // the least subnormal
+  auto sum = [](const std::vector<double>& v, std::size_t lo, std::size_t hi) {
+    ExactSum e;
+    for (std::size_t k = lo; k < hi; ++k) e.add(v[k]);
+    return e;
+  };
+  const double ref = sum(x, 0, x.size()).value();
+  std::vector<double> y = x;
+  std::reverse(y.begin(), y.end());
+  CHECK(sum(y, 0, y.size()).value() == ref);
+  std::sort(y.begin(), y.end());
+  CHECK(sum(y, 0, y.size()).value() == ref);
+  // Split in three parts merged in two orders, as ranks would be.
+  ExactSum a = sum(x, 0, 1000), b = sum(x, 1000, 2001), c = sum(x, 2001, x.size());
+  ExactSum ab = a, cb = c;
+  ab.merge(b);
+  ab.merge(c);
+  cb.merge(b);
+  cb.merge(a);
+  CHECK(ab.value() == ref);
+  CHECK(cb.value() == ref);
+  // 1e300 + 1 - 1e300 is exactly 1 plus the rest; a rounded sum of the big three gives 0.
+  ExactSum t;
+  for (double v : {1e300, 1.0, -1e300, 0.25}) t.add(v);
+  CHECK(t.value() == 1.25);
+  // Rounds to nearest: 1 + 2^-53 + 2^-80 lies above the midpoint of 1 and 1 + 2^-52.
+  ExactSum r;
+  for (double v : {1.0, std::ldexp(1.0, -53), std::ldexp(1.0, -80)}) r.add(v);
+  CHECK(r.value() == 1.0 + std::ldexp(1.0, -52));
+  ExactSum tie;  // the midpoint itself goes to the even neighbour, 1
+  for (double v : {1.0, std::ldexp(1.0, -53)}) tie.add(v);
+  CHECK(tie.value() == 1.0);
+  ExactSum neg;
+  for (double v : {-3.5, 1.25, -0.75}) neg.add(v);
+  CHECK(neg.value() == -3.0);
 }

@@ -76,6 +76,31 @@ void barrier() {
   if (g_world.on()) MPI_Barrier(MPI_COMM_WORLD);
 }
 
+namespace {
+Combine g_combine = nullptr;  // the combine and size of the reduction in progress (one at a time)
+std::size_t g_size = 0;
+void combine_op(void* in, void* inout, int* len, MPI_Datatype*) {
+  for (int k = 0; k < *len; ++k)
+    g_combine(static_cast<const char*>(in) + k * g_size, static_cast<char*>(inout) + k * g_size);
+}
+}  // namespace
+
+void allreduce_combine(void* data, std::size_t size, Combine combine) {
+  if (!g_world.on()) return;
+  MPI_Datatype type;
+  check(MPI_Type_contiguous(static_cast<int>(size), MPI_BYTE, &type), "MPI_Type_contiguous");
+  MPI_Type_commit(&type);
+  MPI_Op op;
+  check(MPI_Op_create(combine_op, 1, &op), "MPI_Op_create");
+  g_combine = combine;
+  g_size = size;
+  const int rc = MPI_Allreduce(MPI_IN_PLACE, data, 1, type, op, MPI_COMM_WORLD);
+  g_combine = nullptr;
+  MPI_Op_free(&op);
+  MPI_Type_free(&type);
+  check(rc, "MPI_Allreduce");
+}
+
 void allreduce_max(double* v, int n) {
   if (g_world.on()) check(MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce");
 }

@@ -2,6 +2,7 @@
 // The ranks of a run. MPI is initialised only when the process was started by a launcher
 // (mpirun sets OMPI_COMM_WORLD_SIZE, PMIx and PMI set their own variables); a plain `vpmhd run`
 // and the unit tests are one rank and never touch MPI.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -29,6 +30,11 @@ void allreduce_sum(double* v, int n);
 void allreduce_min_i64(std::int64_t* v, int n);
 void allreduce_sum_i64(std::int64_t* v, int n);
 void allreduce_max_i64(std::int64_t* v, int n);
+// A reduction of `size` bytes of plain data with a user combine (from, into) that must be
+// commutative and associative, e.g. the end-of-step record's element-wise min, max and exact
+// sums; one MPI_Allreduce. Called from the step loop's thread only.
+using Combine = void (*)(const void* from, void* into);
+void allreduce_combine(void* data, std::size_t size, Combine combine);
 void broadcast(std::vector<int>& v, int root);
 void broadcast(std::string& s, int root);
 // The sum of `v` over the ranks before this one.

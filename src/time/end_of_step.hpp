@@ -1,17 +1,20 @@
 #pragma once
 // SWIFT's engine_collect_end_of_step: every global reduction a step needs, gathered in one
-// record after the step's bins are assigned. With ranks the tallies of all cells meet in one
-// collective (src/parallel/ranks.hpp); nothing else in the step loop reduces over all particles
-// except the time-step limiter's sweeps.
+// record after the step's bins are assigned. With ranks the records of all ranks meet in one
+// MPI_Allreduce; nothing else in the step loop reduces over all particles except the time-step
+// limiter's sweeps.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <vector>
 
+#include "core/exact_sum.hpp"
 #include "core/particles.hpp"
 #include "geometry/cells.hpp"
 #include "hydro/config.hpp"
 #include "hydro/dual_energy.hpp"
+#include "parallel/comm.hpp"
 #include "time/simulation.hpp"
 #include "time/timeline.hpp"
 
@@ -35,8 +38,8 @@ struct EndOfStep {
   double imbalance() const { return work_mean > 0 ? work_max / work_mean - 1.0 : 0.0; }
 };
 
-// One top cell's share of the record. Sums are taken per cell and then over the cells in index
-// order, so the record is the same bits whichever rank owns which cell.
+// One top cell's share of the record, summed over its particles in their order — which is the
+// same on any rank count, since a cell's particles and their order are.
 struct CellTally {
   std::int64_t ti_min = Timeline::ticks_per_segment, n = 0, floored = 0, dual = 0;
   std::int64_t at_min[Timeline::max_depth + 1] = {};  // particles ending at ti_min, per bin
@@ -47,6 +50,64 @@ struct RankTally {
   std::int64_t fallbacks = 0, retries = 0, woken = 0, bin_gap = 0, h_capped = 0;
   std::int64_t work_ns = 0;  // task time since the last repartition (load balance)
   std::int64_t signal = 0, checkpoint_time_up = 0;  // what each rank's checkpoint decision rests on
+};
+
+// The reduction itself: cells and ranks combined element by element — minima, maxima, integer
+// sums and exact sums of the cells' floating-point sums (src/core/exact_sum.hpp) — so the result
+// is independent of the order of combination, and one MPI_Allreduce gives every rank the bits a
+// one-rank run has, with a message whose size does not grow with the cells or the ranks.
+struct StepRecord {
+  std::int64_t ti_min = Timeline::ticks_per_segment;
+  std::int64_t at_min[Timeline::max_depth + 1] = {};
+  std::int64_t n = 0, floored = 0, dual = 0;
+  double v2max = 0, h_max = 0, divb_max = 0, own_max = 0;
+  ExactSum mass, mom[3], e_all, e_kin, e_mag, divsum, ownsum;
+  std::int64_t fallbacks = 0, retries = 0, woken = 0, work_sum = 0;              // summed
+  std::int64_t bin_gap = 0, h_capped = 0, work_max = 0, signal = 0, time_up = 0;  // maxima
+
+  void add(const CellTally& t) {
+    if (t.n == 0) return;
+    add_min(t.ti_min, t.at_min);
+    n += t.n;
+    floored += t.floored;
+    dual += t.dual;
+    v2max = std::max(v2max, t.v2max);
+    h_max = std::max(h_max, t.h_max);
+    divb_max = std::max(divb_max, t.divb_max);
+    own_max = std::max(own_max, t.own_max);
+    mass.add(t.mass);
+    for (int d = 0; d < 3; ++d) mom[d].add(t.mom[d]);
+    e_all.add(t.e_all);
+    e_kin.add(t.e_kin);
+    e_mag.add(t.e_mag);
+    divsum.add(t.divsum);
+    ownsum.add(t.ownsum);
+  }
+  void add(const RankTally& r) {
+    fallbacks += r.fallbacks;
+    retries += r.retries;
+    woken += r.woken;
+    work_sum += r.work_ns;
+    bin_gap = std::max(bin_gap, r.bin_gap);
+    h_capped = std::max(h_capped, r.h_capped);
+    work_max = std::max(work_max, r.work_ns);
+    signal = std::max(signal, r.signal);
+    time_up = std::max(time_up, r.checkpoint_time_up);
+  }
+  // The combine of the reduction (parallel::Combine).
+  static void merge(const void* from, void* into);
+  EndOfStep finish(int ranks) const;
+
+ private:
+  // Particles ending at the earliest time: a later minimum's counts are dropped, an equal one's added.
+  void add_min(std::int64_t t, const std::int64_t* counts) {
+    if (t > ti_min) return;
+    if (t < ti_min) {
+      ti_min = t;
+      std::fill(std::begin(at_min), std::end(at_min), 0);
+    }
+    for (int b = 0; b <= Timeline::max_depth; ++b) at_min[b] += counts[b];
+  }
 };
 
 template <int Dim, class S>
@@ -96,64 +157,74 @@ CellTally tally_cell(const Particles& p, const PhysicsConfig& cfg, int first, in
   return t;
 }
 
-// The record from every top cell's tally, `cells` in increasing index order.
-inline EndOfStep combine_tallies(const std::vector<const CellTally*>& cells, const std::vector<RankTally>& ranks) {
+inline void StepRecord::merge(const void* from, void* into) {
+  const auto& a = *static_cast<const StepRecord*>(from);
+  auto& r = *static_cast<StepRecord*>(into);
+  if (a.n > 0) r.add_min(a.ti_min, a.at_min);
+  r.n += a.n;
+  r.floored += a.floored;
+  r.dual += a.dual;
+  r.v2max = std::max(r.v2max, a.v2max);
+  r.h_max = std::max(r.h_max, a.h_max);
+  r.divb_max = std::max(r.divb_max, a.divb_max);
+  r.own_max = std::max(r.own_max, a.own_max);
+  r.mass.merge(a.mass);
+  for (int d = 0; d < 3; ++d) r.mom[d].merge(a.mom[d]);
+  r.e_all.merge(a.e_all);
+  r.e_kin.merge(a.e_kin);
+  r.e_mag.merge(a.e_mag);
+  r.divsum.merge(a.divsum);
+  r.ownsum.merge(a.ownsum);
+  r.add(RankTally{a.fallbacks, a.retries, a.woken, a.bin_gap, a.h_capped, 0, a.signal, a.time_up});
+  r.work_sum += a.work_sum;
+  r.work_max = std::max(r.work_max, a.work_max);
+}
+
+inline EndOfStep StepRecord::finish(int ranks) const {
   EndOfStep e;
-  for (const CellTally* t : cells) e.ti_next = std::min(e.ti_next, t->ti_min);
-  double v2max = 0, divsum = 0, ownsum = 0, e_all = 0;
-  Totals& T = e.totals;
-  for (const CellTally* t : cells) {
-    if (t->n == 0) continue;
-    if (t->ti_min == e.ti_next)
-      for (int b = 0; b <= Timeline::max_depth; ++b) {
-        e.per_bin[b] += t->at_min[b];
-        e.active += t->at_min[b];
-      }
-    e.n += t->n;
-    e.h_max = std::max(e.h_max, t->h_max);
-    v2max = std::max(v2max, t->v2max);
-    T.mass += t->mass;
-    e_all += t->e_all;
-    for (int d = 0; d < 3; ++d) T.momentum[d] += t->mom[d];
-    T.e_kin += t->e_kin;
-    T.e_mag += t->e_mag;
-    T.floored += t->floored;
-    T.dual_energy += t->dual;
-    T.divb_max = std::max(T.divb_max, t->divb_max);
-    divsum += t->divsum;
-    T.divb_own_max = std::max(T.divb_own_max, t->own_max);
-    ownsum += t->ownsum;
+  e.ti_next = ti_min;
+  for (int b = 0; b <= Timeline::max_depth; ++b) {
+    e.per_bin[b] = at_min[b];
+    e.active += at_min[b];
   }
-  for (const RankTally& r : ranks) {
-    e.fallbacks += r.fallbacks;
-    e.retries += r.retries;
-    e.woken += r.woken;
-    e.bin_gap = std::max(e.bin_gap, static_cast<int>(r.bin_gap));
-    e.h_capped = e.h_capped || r.h_capped;
-    e.work_max = std::max(e.work_max, 1e-9 * static_cast<double>(r.work_ns));
-    e.work_mean += 1e-9 * static_cast<double>(r.work_ns) / static_cast<double>(ranks.size());
-    e.signal = std::max(e.signal, static_cast<int>(r.signal));
-    e.checkpoint_time_up = e.checkpoint_time_up || r.checkpoint_time_up;
-  }
-  T.fallbacks = e.fallbacks;
+  e.n = n;
+  e.h_max = h_max;
   e.v_max = std::sqrt(v2max);
-  T.e_therm = e_all - T.e_kin - T.e_mag;
-  if (e.n) T.divb_mean = divsum / static_cast<double>(e.n);
-  if (e.n) T.divb_own_mean = ownsum / static_cast<double>(e.n);
+  Totals& T = e.totals;
+  T.mass = mass.value();
+  for (int d = 0; d < 3; ++d) T.momentum[d] = mom[d].value();
+  T.e_kin = e_kin.value();
+  T.e_mag = e_mag.value();
+  T.e_therm = e_all.value() - T.e_kin - T.e_mag;
+  T.floored = floored;
+  T.dual_energy = dual;
+  T.divb_max = divb_max;
+  T.divb_own_max = own_max;
+  if (n) T.divb_mean = divsum.value() / static_cast<double>(n);
+  if (n) T.divb_own_mean = ownsum.value() / static_cast<double>(n);
+  e.fallbacks = T.fallbacks = fallbacks;
+  e.retries = retries;
+  e.woken = woken;
+  e.bin_gap = static_cast<int>(bin_gap);
+  e.h_capped = h_capped != 0;
+  e.work_max = 1e-9 * static_cast<double>(work_max);
+  e.work_mean = 1e-9 * static_cast<double>(work_sum) / ranks;
+  e.signal = static_cast<int>(signal);
+  e.checkpoint_time_up = time_up != 0;
   return e;
 }
 
-// One rank's record: its own cells' tallies (all cells with one rank).
+// The step's record: this rank's own cells (`own` empty: every cell) and counters, reduced over
+// the ranks in one collective.
 template <int Dim, class S>
 EndOfStep collect_end_of_step(const Particles& p, const PhysicsConfig& cfg, const Cells& cs, const RankTally& rank,
                               const std::vector<char>& own = {}) {
-  std::vector<CellTally> t;
-  std::vector<const CellTally*> ptr;
-  t.reserve(cs.n_top);
+  StepRecord r;
   for (int c = 0; c < cs.n_top; ++c)
-    if (own.empty() || own[c]) t.push_back(tally_cell<Dim, S>(p, cfg, cs.cells[c].first, cs.cells[c].count));
-  for (const CellTally& x : t) ptr.push_back(&x);
-  return combine_tallies(ptr, {rank});
+    if (own.empty() || own[c]) r.add(tally_cell<Dim, S>(p, cfg, cs.cells[c].first, cs.cells[c].count));
+  r.add(rank);
+  parallel::allreduce_combine(&r, sizeof r, &StepRecord::merge);
+  return r.finish(parallel::world().size);
 }
 
 }  // namespace vpmhd

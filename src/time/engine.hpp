@@ -26,7 +26,6 @@
 #include "parallel/comm.hpp"
 #include "parallel/domain.hpp"
 #include "parallel/ranks.hpp"
-#include "parallel/end_of_step_all.hpp"
 #include "parallel/step_exchange.hpp"
 #include "scenes/scenes.hpp"
 #include "tasks/recipe.hpp"
@@ -433,12 +432,8 @@ class Engine final : public Simulation {
     return r;
   }
 
-  // The step's record: on one rank from its cells; with ranks, every rank's cell tallies in one
-  // collective, combined in cell order on each (the same bits everywhere).
-  EndOfStep end_of_step() {
-    if (!dom_.on()) return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally());
-    return parallel::end_of_step_all<Dim, S>(st_.p, cfg_, cells_, own_, rank_tally());
-  }
+  // The step's record: this rank's own cells and counters, one reduction over the ranks.
+  EndOfStep end_of_step() { return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally(), own_); }
 
   // A snapshot of the current state, when the run writes output. With ranks all ranks call it:
   // each writes its own particles' rows of one file collectively (io::write_snapshot_collective),
