@@ -145,7 +145,7 @@ if(VPMHD_BUILD_TESTS)
     set_tests_properties("mpi ${_s} on 2 and 3 ranks is bitwise the 1-rank run, MFM and MFV, individual steps"
       PROPERTIES LABELS "mpi" TIMEOUT 600 RUN_SERIAL TRUE)
   endforeach()
-  foreach(_c conservation migration restart errors)
+  foreach(_c conservation migration restart ics errors)
     add_test(NAME "mpi ${_c}" COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/mpi/test_mpi.py ${_c}
       --vpmhd $<TARGET_FILE:vpmhd> --mpirun ${MPIEXEC_EXECUTABLE})
     set_tests_properties("mpi ${_c}" PROPERTIES LABELS "mpi" TIMEOUT 600 RUN_SERIAL TRUE)

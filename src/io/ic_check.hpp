@@ -22,9 +22,11 @@ class InputError : public std::runtime_error {
 
 struct CheckedIC {
   int dim = 3;
+  std::size_t n_total = 0, offset = 0;  // the file's particles; the global index of row 0 here
   double box[3] = {1, 1, 1};
   double time = 0;
-  std::size_t n = 0;
+  std::size_t n = 0;                // the rows held here
+  bool has_B = false, has_A = false;
   std::vector<double> x, v;        // 3n, row-major
   std::vector<double> m, rho, u;   // n
   std::vector<double> B, A;        // 3n, or empty when the file has no MagneticField / VectorPotential
@@ -37,6 +39,8 @@ struct CheckedIC {
 // N x 3 or not finite; masses or densities not > 0; internal energy < 0; a bad BoxSize or
 // Time; particles outside [0, BoxSize] or sharing a position; z != 0 in a 2D file (y, z in
 // 1D); an axis in use along which every particle has the same coordinate.
-CheckedIC check_initial_conditions(const Snapshot& s, const std::string& path);
+// With ranks each passes its part of the file (read_snapshot's Rows, `offset` the first row): a
+// defect anywhere is reported on every rank with the line one rank would give.
+CheckedIC check_initial_conditions(const Snapshot& s, const std::string& path, std::size_t offset = 0);
 
 }  // namespace vpmhd::io

@@ -286,7 +286,7 @@ SnapshotHeader read_header(hid_t file_id, const std::string& file) {
   return h;
 }
 
-Dataset read_dataset(hid_t group, const std::string& name, long long npart, const std::string& file) {
+Dataset read_dataset(hid_t group, const std::string& name, long long npart, Rows rows, const std::string& file) {
   const std::string where = "/PartType0/" + name;
   Hid dset = check(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose, file, "cannot open dataset " + where);
   Hid space = check(H5Dget_space(dset), H5Sclose, file, "cannot query the space of " + where);
@@ -304,28 +304,45 @@ Dataset read_dataset(hid_t group, const std::string& name, long long npart, cons
     bad_layout(file, where + " has " + std::to_string(d.rows) + " rows, /Header NumPart_ThisFile[0] is " +
                          std::to_string(npart));
   if (d.cols == 0) bad_layout(file, where + " has 0 columns");
+  // The part read: the whole dataset, or the rows [first, first + count) selected in the file.
+  hid_t fspace = H5S_ALL, mspace = H5S_ALL;
+  Hid mem;
+  if (rows.count == 0) d.rows = 0;
+  if (rows.count > 0) {
+    const hsize_t start[2] = {rows.first, 0}, extent[2] = {static_cast<hsize_t>(rows.count), dims[1]};
+    if (rows.first + static_cast<std::size_t>(rows.count) > d.rows)
+      bad_layout(file, where + ": rows beyond its " + std::to_string(d.rows) + " requested");
+    check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, extent, nullptr), file,
+          "cannot select rows of " + where);
+    mem = check(H5Screate_simple(rank, extent, nullptr), H5Sclose, file, "cannot create a memory space");
+    fspace = space;
+    mspace = mem;
+    d.rows = static_cast<std::size_t>(rows.count);
+  }
   const std::size_t count = d.rows * d.cols;
 
   Hid type = check(H5Dget_type(dset), H5Tclose, file, "cannot query the type of " + where);
   const H5T_class_t cls = H5Tget_class(type);
   if (cls == H5T_FLOAT) {
+    d.kind = Dataset::Kind::real;
     d.f.resize(count);
     if (count > 0)
-      check(H5Dread(dset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.f.data()), file, "cannot read " + where);
+      check(H5Dread(dset, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, d.f.data()), file, "cannot read " + where);
   } else if (cls == H5T_INTEGER) {
+    d.kind = Dataset::Kind::integer;
     d.i.resize(count);
     if (count == 0) return d;
     const bool unsigned64 = H5Tget_sign(type) == H5T_SGN_NONE && H5Tget_size(type) >= 8;
     if (unsigned64) {  // e.g. ParticleIDs: refuse to clip values beyond int64
       std::vector<unsigned long long> u(count);
-      check(H5Dread(dset, H5T_NATIVE_ULLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, u.data()), file, "cannot read " + where);
+      check(H5Dread(dset, H5T_NATIVE_ULLONG, mspace, fspace, H5P_DEFAULT, u.data()), file, "cannot read " + where);
       for (std::size_t k = 0; k < count; ++k) {
         if (u[k] > static_cast<unsigned long long>(LLONG_MAX))
           bad_layout(file, where + " holds a value beyond the int64 range");
         d.i[k] = static_cast<long long>(u[k]);
       }
     } else {
-      check(H5Dread(dset, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.i.data()), file, "cannot read " + where);
+      check(H5Dread(dset, H5T_NATIVE_LLONG, mspace, fspace, H5P_DEFAULT, d.i.data()), file, "cannot read " + where);
     }
   } else {
     bad_layout(file, where + " is neither floating-point nor integer");
@@ -429,7 +446,7 @@ SnapshotHeader read_snapshot_header(const std::string& path) {
   return read_header(file, path);
 }
 
-Snapshot read_snapshot(const std::string& path) {
+Snapshot read_snapshot(const std::string& path, Rows rows) {
   {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw std::runtime_error(path + ": no such file");
@@ -450,7 +467,7 @@ Snapshot read_snapshot(const std::string& path) {
     for (const std::string& name : link_names(g, path)) {
       Hid obj = check(H5Oopen(g, name.c_str(), H5P_DEFAULT), H5Oclose, path, "cannot open /PartType0/" + name);
       if (H5Iget_type(obj) != H5I_DATASET) continue;  // ignore sub-groups
-      s.data.emplace(name, read_dataset(g, name, s.header.npart, path));
+      s.data.emplace(name, read_dataset(g, name, s.header.npart, rows, path));
     }
   }
 

@@ -33,7 +33,12 @@ struct Dataset {
   std::size_t rows = 0, cols = 1;
   std::vector<double> f;
   std::vector<long long> i;
-  bool is_int() const { return !i.empty() || (f.empty() && rows == 0); }
+  // Set by the reader (a file's part may hold no rows of a dataset whose type still counts);
+  // deduced from the data otherwise.
+  enum class Kind { deduce, real, integer } kind = Kind::deduce;
+  bool is_int() const {
+    return kind == Kind::integer || (kind == Kind::deduce && (!i.empty() || (f.empty() && rows == 0)));
+  }
 };
 
 // Code units in cgs. The code's magnetic pressure is |B|^2/2 (docs/user_guide.md, "Output"), so a code
@@ -83,7 +88,14 @@ struct Snapshot {
 // GADGET style, applies to all three axes; a 3-vector, as earlier vpmhd files have it); a
 // missing Dimension means 3 with dimension_given false. Throws std::runtime_error("FILE: reason") on a missing or
 // unreadable file, a missing group, or a bad layout (rank > 2, row counts differing from NumPart).
-Snapshot read_snapshot(const std::string& path);
+// `rows` reads only the particles [first, first + count) of every /PartType0 dataset (each rank
+// its own share of an IC file, the others' rows never touched); the datasets' rows are then
+// `count`, the header's npart stays the file's.
+struct Rows {
+  std::size_t first = 0;
+  long long count = -1;  // -1: all
+};
+Snapshot read_snapshot(const std::string& path, Rows rows = {});
 
 // Only /Header: the particle count and dimension without reading the particles.
 SnapshotHeader read_snapshot_header(const std::string& path);

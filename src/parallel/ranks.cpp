@@ -62,14 +62,14 @@ void distribute(Particles& p, Cells& cs, Domain& dom, const Box& box, const Rebu
   dom.rank = w.rank;
   dom.size = w.size;
   const int dim = box.dim;
-  // The own particles and the key that orders them as one rank would: the initial index, or
-  // the old top cell and the place inside it.
+  // The own particles and the key that orders them as one rank would: the index in the scene,
+  // or the old top cell and the place inside it.
   std::vector<std::uint32_t> idx;
   std::vector<std::uint64_t> key;
   if (spec.first) {
     idx.resize(p.n);
     std::iota(idx.begin(), idx.end(), 0u);
-    key.assign(idx.begin(), idx.end());
+    for (std::uint32_t k : idx) key.push_back(spec.offset + k);
   } else {
     for (int c = 0; c < cs.n_top; ++c) {
       if (!dom.local(c)) continue;
@@ -92,7 +92,7 @@ void distribute(Particles& p, Cells& cs, Domain& dom, const Box& box, const Rebu
   if (!same_grid || cost) {
     std::vector<std::int64_t> count(grid.n_top, 0);
     for (int t : top) count[t]++;
-    if (!spec.first) allreduce_sum_i64(count.data(), grid.n_top);
+    allreduce_sum_i64(count.data(), grid.n_top);
     std::vector<double> weight(count.begin(), count.end());
     std::vector<int> owner;
     if (w.root())
@@ -106,10 +106,12 @@ void distribute(Particles& p, Cells& cs, Domain& dom, const Box& box, const Rebu
   std::vector<std::vector<std::uint32_t>> leave(w.size);
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const int o = dom.owner[top[k]];
-    if (o == w.rank)
-      keep.push_back(static_cast<std::uint32_t>(k));
-    else if (!spec.first)
-      leave[o].push_back(static_cast<std::uint32_t>(k));
+    (o == w.rank ? keep : leave[o]).push_back(static_cast<std::uint32_t>(k));
+  }
+  if (spec.sent_to) {
+    spec.sent_to->assign(idx.size(), w.rank);
+    for (int r = 0; r < w.size; ++r)
+      for (std::uint32_t k : leave[r]) (*spec.sent_to)[idx[k]] = r;
   }
   std::vector<std::vector<char>> out(w.size);
   for (int r = 0; r < w.size; ++r) {
@@ -123,7 +125,7 @@ void distribute(Particles& p, Cells& cs, Domain& dom, const Box& box, const Rebu
     }
     pack_indices(p, sel, out[r]);
   }
-  std::vector<std::vector<char>> in = spec.first ? std::vector<std::vector<char>>(w.size) : alltoall_bytes(out);
+  std::vector<std::vector<char>> in = alltoall_bytes(out);
   std::size_t n_in = 0;
   for (const auto& b : in)
     if (!b.empty()) {

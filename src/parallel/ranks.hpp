@@ -18,8 +18,10 @@ struct RebuildSpec {
   double reach = 0;
   int target = 256, split = 32;
   std::size_t n_global = 0;
-  bool first = false;                  // p holds the whole initial set on every rank
+  bool first = false;        // p holds this rank's part of the initial conditions, rows first...
+  std::size_t offset = 0;    // ...offset + p.n of the scene's order
   const std::vector<double>* cost = nullptr;  // per top cell: repartition with METIS on it
+  std::vector<int>* sent_to = nullptr;        // first: the rank each initial row went to
 };
 
 // Sort the own particles (drifted and wrapped) into new cells, hand those whose cell another

@@ -9,6 +9,7 @@
 #include "config/params.hpp"
 #include "io/ic_check.hpp"
 #include "io/snapshot.hpp"
+#include "parallel/comm.hpp"
 #include "scenes/mri.hpp"
 
 namespace vpmhd {
@@ -25,6 +26,24 @@ void InitialConditions::add(const std::array<double, 3>& pos, double mass, doubl
   P.push_back(pressure);
   ep.push_back({0, 0});
   id.push_back(x.size());
+}
+
+void InitialConditions::keep_rows(std::size_t first, std::size_t count) {
+  auto cut = [&](auto& f) {
+    if (f.empty()) return;
+    f.erase(f.begin() + static_cast<std::ptrdiff_t>(first + count), f.end());
+    f.erase(f.begin(), f.begin() + static_cast<std::ptrdiff_t>(first));
+  };
+  n_total = total();
+  offset += first;
+  cut(x), cut(v), cut(B), cut(A), cut(m), cut(rho), cut(P), cut(ep), cut(id);
+}
+
+std::pair<std::size_t, std::size_t> part_of(std::size_t n, int rank, int ranks) {
+  const auto at = [&](int r) {
+    return static_cast<std::size_t>(static_cast<unsigned __int128>(n) * static_cast<unsigned>(r) / static_cast<unsigned>(ranks));
+  };
+  return {at(rank), at(rank + 1) - at(rank)};
 }
 
 namespace {
@@ -244,11 +263,11 @@ InitialConditions mhd_blast_2d(const config::Params& prm) {
 void potential_or_field(const config::Params& prm, const io::CheckedIC& c, const std::string& path) {
   const std::string mhd = prm.get_string("MHD.scheme");
   const bool potential = mhd == "vp" || mhd == "ep", field = mhd == "direct" || mhd == "cg";
-  if (potential && !c.B.empty() && c.A.empty())
+  if (potential && c.has_B && !c.has_A)
     throw config::ParamError("Scene.ic_file: " + path + ": /PartType0/VectorPotential: missing, but MHD.scheme=" + mhd +
                              " evolves the vector potential and the file has a MagneticField; add a " +
                              "VectorPotential (N x 3, curl A = B) or run MHD.scheme direct or cg");
-  if (field && c.B.empty() && !c.A.empty())
+  if (field && !c.has_B && c.has_A)
     throw config::ParamError("Scene.ic_file: " + path + ": /PartType0/MagneticField: missing, but MHD.scheme=" + mhd +
                              " evolves the field and the file has only a VectorPotential; add a MagneticField " +
                              "(N x 3) or run MHD.scheme vp");
@@ -259,11 +278,17 @@ InitialConditions from_file(const config::Params& prm) {
   // and the checks' messages already name the file and the dataset.
   const std::string path = prm.get_string("Scene.ic_file");
   if (path.empty()) throw config::ParamError("Scene.ic_file is not set; Scene.name: ic_file needs an HDF5 file");
+  // With ranks each reads and checks its own rows; the checks agree on the first defect.
   io::CheckedIC c;
   try {
-    c = io::check_initial_conditions(io::read_snapshot(path), path);
+    const parallel::Comm& w = parallel::world();
+    const long long n = io::read_snapshot_header(path).npart;
+    const auto [first, count] = part_of(static_cast<std::size_t>(std::max(n, 0LL)), w.rank, w.size);
+    const io::Rows rows = w.on() ? io::Rows{first, static_cast<long long>(count)} : io::Rows{};
+    c = io::check_initial_conditions(io::read_snapshot(path, rows), path, first);
   } catch (const std::runtime_error& e) { throw config::ParamError(std::string("Scene.ic_file: ") + e.what()); }
-  for (const auto& note : c.notes) std::clog << "vpmhd: note: " << path << ": " << note << "\n";
+  if (parallel::world().root())
+    for (const auto& note : c.notes) std::clog << "vpmhd: note: " << path << ": " << note << "\n";
   InitialConditions ic;
   ic.box.dim = c.dim;
   ic.box.L = {c.box[0], c.box[1], c.box[2]};
@@ -280,6 +305,8 @@ InitialConditions from_file(const config::Params& prm) {
   for (std::size_t k = 0; k < c.n; ++k)
     ic.add(row(c.x, k), c.m[k], c.rho[k], (gamma - 1) * c.rho[k] * c.u[k], row(c.v, k), row(c.B, k), row(c.A, k));
   ic.id = c.id;
+  ic.offset = c.offset;
+  ic.n_total = c.n_total;
   ic.time = c.time;  // the timeline starts at the file's Time
   return ic;
 }
@@ -412,7 +439,8 @@ const SceneInfo& scene_info(const std::string& name) {
   throw config::ParamError("Scene.name=" + name + ": unknown scene; allowed values: " + allowed);
 }
 
-InitialConditions make_scene(const config::Params& prm) {
+namespace {
+InitialConditions generate(const config::Params& prm) {
   const std::string name = prm.get_string("Scene.name");
   if (name == "sod_1d") return sod_1d(prm);
   if (name == "gresho_2d") return gresho_2d(prm);
@@ -428,6 +456,17 @@ InitialConditions make_scene(const config::Params& prm) {
   if (name == "ic_file") return from_file(prm);
   scene_info(name);  // throws naming the allowed scenes
   throw config::ParamError("Scene.name=" + name + ": scene is listed but has no generator yet");
+}
+}  // namespace
+
+InitialConditions make_scene(const config::Params& prm) {
+  InitialConditions ic = generate(prm);
+  const parallel::Comm& w = parallel::world();
+  if (w.on() && ic.n_total == 0) {  // a generated scene: every rank made it, each keeps its part
+    const auto [first, count] = part_of(ic.size(), w.rank, w.size);
+    ic.keep_rows(first, count);
+  }
+  return ic;
 }
 
 // The counts of the generators above, in doubles: a resolution far too large must not overflow.

@@ -72,7 +72,8 @@ class Engine final : public Simulation {
     for (long s : opts.dump_steps) dump_steps_.push_back(s);
     dom_.rank = parallel::world().rank;
     dom_.size = parallel::world().size;
-    n_global_ = ic.size();
+    n_global_ = ic.total();
+    ic_offset_ = ic.offset;
     ic_ = load_initial_conditions<Dim, S>(st_, cfg_, ic);
   }
 
@@ -92,10 +93,11 @@ class Engine final : public Simulation {
     }
     double hmax = 0;
     for (std::size_t i = 0; i < p.n; ++i) hmax = std::max(hmax, p.h[i]);
+    parallel::allreduce_max(&hmax, 1);
     rebuild(hmax);
     run_graph(0, nullptr, false, true);
+    reset_initial_energy<Dim, S>(p, cfg_, ic_, cells_, own_);
     parallel::halo_full(p, cells_, dom_);
-    reset_initial_energy<Dim, S>(p, cfg_, ic_);
     TimeBins<Dim> bins = time_bins();
     bins.assign(0, false, true);
     if (!global_step_) {
@@ -370,6 +372,9 @@ class Engine final : public Simulation {
       spec.split = split_size_;
       spec.n_global = n_global_;
       spec.first = !distributed_;
+      spec.offset = ic_offset_;
+      std::vector<int> sent_to;
+      if (spec.first) spec.sent_to = &sent_to;
       // Each cell weighs what its owner's tasks on it cost since the last repartition.
       std::vector<double> cost(cell_ns_.begin(), cell_ns_.end());
       if (rebalance) {
@@ -378,6 +383,7 @@ class Engine final : public Simulation {
         ++rebalances_;
       }
       parallel::distribute(p, cells_, dom_, st_.box, spec);
+      if (spec.first) ic_ = send_startup_fields(std::move(ic_), sent_to);
       if (rebalance || spec.first) {
         balanced_at_ = st_.steps;
         work_ns_ = 0;
@@ -574,6 +580,7 @@ class Engine final : public Simulation {
   parallel::Domain dom_;
   std::vector<char> own_;
   bool distributed_ = false;
+  std::size_t ic_offset_ = 0;  // the scene's index of this rank's first initial particle
   CommTime comm_;
   double rebalance_threshold_ = 0.1;
   long rebalance_every_ = 100, balanced_at_ = 0, rebalances_ = 0;

@@ -10,6 +10,7 @@
 
 #include "hydro/config.hpp"
 #include "hydro/dual_energy.hpp"
+#include "geometry/cells.hpp"
 #include "kernels/kernels.hpp"
 #include "scenes/scenes.hpp"
 #include "time/run_state.hpp"
@@ -65,22 +66,30 @@ StartupFields load_initial_conditions(RunState& st, PhysicsConfig& cfg, const In
   return su;
 }
 
+// With ranks: the initial fields of the particles the first distribution moved, to their new
+// ranks (`sent_to`: the rank of each initial row).
+StartupFields send_startup_fields(StartupFields su, const std::vector<int>& sent_to);
+
 // The initial conditions give u and B; the total energy must use the B the scheme actually has
 // (the kernel volumes' V B for direct, the smoothed curl A for vp) or the difference would
 // appear as spurious pressure. The cells have reordered the particles since loading: their
-// initial values are found by id.
+// initial values are found by id. With ranks only the own cells' (`own`), the halo is copied after.
 template <int Dim, class S>
-void reset_initial_energy(Particles& p, const PhysicsConfig& cfg, StartupFields& su) {
+void reset_initial_energy(Particles& p, const PhysicsConfig& cfg, StartupFields& su, const Cells& cs,
+                          const std::vector<char>& own) {
   const int nc = p.n_cons;
-  for (std::size_t i = 0; i < p.n; ++i) {
-    const std::size_t k = su.index.at(p.id[i]);
-    double* c = &p.cons[i * nc];
-    double v2 = 0;
-    for (int d = 0; d < 3; ++d) v2 += p.v[d][i] * p.v[d][i];
-    S::template reset_field<Dim>(p, su.B[k], i);
-    const double em = S::template magnetic_energy<Dim>(p, cfg, i);
-    c[C_ENERGY] = c[C_MASS] * (su.u[k] + 0.5 * v2) + em;
-    p.entropy[i] = entropy_of(su.u[k], c[C_MASS] / p.volume[i], cfg);
+  for (int cell = 0; cell < cs.n_top; ++cell) {
+    if (!own.empty() && !own[cell]) continue;
+    for (int i = cs.cells[cell].first; i < cs.cells[cell].first + cs.cells[cell].count; ++i) {
+      const std::size_t k = su.index.at(p.id[i]);
+      double* c = &p.cons[i * nc];
+      double v2 = 0;
+      for (int d = 0; d < 3; ++d) v2 += p.v[d][i] * p.v[d][i];
+      S::template reset_field<Dim>(p, su.B[k], i);
+      const double em = S::template magnetic_energy<Dim>(p, cfg, i);
+      c[C_ENERGY] = c[C_MASS] * (su.u[k] + 0.5 * v2) + em;
+      p.entropy[i] = entropy_of(su.u[k], c[C_MASS] / p.volume[i], cfg);
+    }
   }
   su = StartupFields{};
 }

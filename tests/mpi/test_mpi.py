@@ -14,6 +14,10 @@ ranks of one thread each, then asserts:
   restart       checkpoints per rank: a 2-rank run killed (SIGKILL) after its second checkpoint and
                 restarted on 2 ranks ends bitwise as the uninterrupted 1-rank run; a restart on
                 another rank count is refused with exit status 2;
+  ics           an IC file (a vpmhd snapshot with its rows shuffled) read in parts, each rank its own
+                rows: 10 individual steps on 3 ranks bitwise the 1-rank run; a defect in the last
+                rank's rows, and positions and IDs repeated across parts, give on 3 ranks the exit
+                status and the one error line one rank gives;
   errors        a bad parameter under mpirun: exit status 2 and one error line, not one per rank;
                 a task that fails inside a step ends the job with the rank named, without a hang.
 """
@@ -176,6 +180,54 @@ elif args.case == "restart":
         print(p.stdout[-2000:], p.stderr[-2000:])
     check(p.returncode == 0, f"restart on 2 ranks: exit status {p.returncode}")
     compare_runs(base, cut, "killed at step 25, restarted from step 20 on 2 ranks, against 1 rank uninterrupted")
+
+elif args.case == "ics":
+    first = run("ic-source", 1, ["Scene.name=orszag_tang_2d", "Scene.resolution=32", "MHD.scheme=vp",
+                                 "TimeIntegration.max_steps=1", "Snapshots.times=[0.0]"])
+    rng = np.random.default_rng(7)
+
+    def ic_with(name, change=None):
+        path = os.path.join(work, name + ".hdf5")
+        with h5py.File(os.path.join(first, "snapshot_0000.hdf5")) as src, h5py.File(path, "w") as dst:
+            src.copy("Header", dst)
+            order = rng.permutation(src["Header"].attrs["NumPart_Total"][0])
+            g = dst.create_group("PartType0")
+            for k in ("Coordinates", "Velocities", "Masses", "Density", "InternalEnergy", "MagneticField",
+                      "VectorPotential", "ParticleIDs"):
+                g[k] = src["PartType0/" + k][:][order]
+            if change:
+                change(g)
+        return path
+
+    sets = ["Scene.name=ic_file", "MHD.scheme=vp", "TimeIntegration.global_step=false", "TimeIntegration.max_steps=10",
+            "TimeIntegration.time_end=0.5"]
+    good = ic_with("good")
+    base = run("ic-r1t2", 1, sets + [f'Scene.ic_file="{good}"'])
+    other = run("ic-r3t1", 3, sets + [f'Scene.ic_file="{good}"'])
+    compare_runs(base, other, "IC file read in parts: 3 ranks against 1")
+
+    def set_row(name, k, v):
+        def f(g):
+            a = g[name][:]
+            a[k] = v(a)
+            g[name][...] = a
+        return f
+
+    defects = {"negative density in the last rank's rows": set_row("Density", -3, lambda a: -1.0),
+               "a position repeated across parts": set_row("Coordinates", -1, lambda a: a[0]),
+               "an ID repeated across parts": set_row("ParticleIDs", -2, lambda a: a[1])}
+    for what, change in defects.items():
+        path = ic_with(what.replace(" ", "_").replace("'", ""), change)
+        out = []
+        for ranks in (1, 3):
+            cmd = ([] if ranks == 1 else mpirun(3)) + [args.vpmhd, "run", "--scene", "ic_file", "--quiet", "--threads", "1"]
+            for s_ in sets[1:] + [f'Scene.ic_file="{path}"', f'Snapshots.directory="{os.path.join(work, "bad")}"']:
+                cmd += ["--set", s_]
+            p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+            out.append((p.returncode, [l for l in p.stderr.splitlines() if "Scene.ic_file" in l]))
+        check(out[0][0] == 2 and out[1][0] == 2, f"{what}: exit status {out[0][0]} on 1 rank, {out[1][0]} on 3")
+        check(len(out[1][1]) == 1 and out[1][1] == out[0][1],
+              f"{what}: the same one line on 3 ranks as on 1: {out[1][1]} / {out[0][1]}")
 
 elif args.case == "errors":
     cmd = mpirun(2) + [args.vpmhd, "run", "--scene", "orszag_tang_2d", "--set", "Hydro.scheme=sph"]
