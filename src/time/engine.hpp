@@ -31,6 +31,7 @@
 #include "tasks/recipe.hpp"
 #include "time/bins.hpp"
 #include "time/checkpointer.hpp"
+#include "time/decomposition.hpp"
 #include "time/end_of_step.hpp"
 #include "time/export.hpp"
 #include "time/run_state.hpp"
@@ -52,7 +53,9 @@ class Engine final : public Simulation {
         cfg_(physics_from_params(prm, Dim)),
         K_(cfg_.kernel),
         st_(ic.time, prm.get_double("TimeIntegration.time_end"), prm.get_double_list("Snapshots.times")),
-        ckpt_(prm_, Dim, S::name) {
+        ckpt_(prm_, Dim, S::name),
+        ranks_(prm.get_double("Runtime.rebalance_threshold"), prm.get_int("Runtime.rebalance_every"), ic.total(),
+               ic.offset) {
     const long threads = opts.threads > 0 ? opts.threads : prm.get_int("Runtime.threads");
     if (threads > 0)
       control_ = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
@@ -65,15 +68,9 @@ class Engine final : public Simulation {
     dt_max_ = prm.get_double("TimeIntegration.dt_max");
     global_step_ = prm.get_bool("TimeIntegration.global_step");
     floor_stop_ = prm.get_string("Hydro.floor_policy") == "stop";
-    rebalance_threshold_ = prm.get_double("Runtime.rebalance_threshold");
-    rebalance_every_ = prm.get_int("Runtime.rebalance_every");
     dump_steps_ = prm.get_int_list("TaskDump.steps");
     if (!prm.get_bool("TaskDump.enabled")) dump_steps_.clear();
     for (long s : opts.dump_steps) dump_steps_.push_back(s);
-    dom_.rank = parallel::world().rank;
-    dom_.size = parallel::world().size;
-    n_global_ = ic.total();
-    ic_offset_ = ic.offset;
     ic_ = load_initial_conditions<Dim, S>(st_, cfg_, ic);
   }
 
@@ -96,8 +93,8 @@ class Engine final : public Simulation {
     parallel::allreduce_max(&hmax, 1);
     rebuild(hmax);
     run_graph(0, nullptr, false, true);
-    reset_initial_energy<Dim, S>(p, cfg_, ic_, cells_, own_);
-    parallel::halo_full(p, cells_, dom_);
+    reset_initial_energy<Dim, S>(p, cfg_, ic_, cells_, ranks_.own());
+    parallel::halo_full(p, cells_, ranks_.domain());
     TimeBins<Dim> bins = time_bins();
     bins.assign(0, false, true);
     if (!global_step_) {
@@ -109,7 +106,7 @@ class Engine final : public Simulation {
       p.ti_end[i] = 0;
     }
     run_graph(0, nullptr, false, true);
-    parallel::halo_full(p, cells_, dom_);
+    parallel::halo_full(p, cells_, ranks_.domain());
     for (std::size_t i = 0; i < p.n; ++i) {
       p.ti_begin[i] = 0;
       p.ti_end[i] = std::int64_t{1} << p.bin[i];
@@ -143,7 +140,7 @@ class Engine final : public Simulation {
         const Cell& C = cells_.cells[c];
         for (int i = C.first; i < C.first + C.count && !cell_active[c]; ++i) cell_active[c] = p.active(i);
       }
-      partial = tasks::step_graph(cells_, S::passes(cfg_), cell_active, own_, dests());
+      partial = tasks::step_graph(cells_, S::passes(cfg_), cell_active, ranks_.own(), ranks_.dests());
     }
     const bool record = std::find(dump_steps_.begin(), dump_steps_.end(), st_.steps + 1) != dump_steps_.end();
     tasks::TaskGraph* graph = partial ? partial.get() : graph_.get();
@@ -152,10 +149,10 @@ class Engine final : public Simulation {
     bool output_time = false;
     {
       const auto t1 = clock::now();
-      parallel::halo_full(p, cells_, dom_);
+      parallel::halo_full(p, cells_, ranks_.domain());
       output_time = st_.timeline.advance_to(ti_now);
       time_bins().assign(ti_now, output_time, false);
-      if (dom_.on()) comm_.add(t1);
+      if (ranks_.on()) ranks_.comm_since(t1);
     }
     ++st_.steps;
     st_.updates += active;
@@ -163,16 +160,16 @@ class Engine final : public Simulation {
     {
       const auto t1 = clock::now();
       eos_ = end_of_step();
-      if (dom_.on()) comm_.add(t1);
+      if (ranks_.on()) ranks_.comm_since(t1);
     }
     const double ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
     const bool snap = output_time && (!st_.timeline.finished() || prm_.get_bool("Snapshots.write_final"));
     parallel::GatheredDump dump;
-    if (record && dom_.on()) dump = parallel::gather_dump(graph->tasks(), graph->edges(), records_, all_passes());
+    if (record && ranks_.on()) dump = parallel::gather_dump(graph->tasks(), graph->edges(), records_, all_passes());
     if (out_) {
       out_->step_row(st_.steps, st_.timeline.time(), dt, per_bin, active, eos_.totals, ms);
-      if (record && dom_.on()) out_->task_dump(st_.steps, dump.tasks, dump.edges, dump.records, &dump.rank_of);
-      if (record && !dom_.on()) out_->task_dump(st_.steps, graph->tasks(), graph->edges(), records_);
+      if (record && ranks_.on()) out_->task_dump(st_.steps, dump.tasks, dump.edges, dump.records, &dump.rank_of);
+      if (record && !ranks_.on()) out_->task_dump(st_.steps, graph->tasks(), graph->edges(), records_);
     }
     if (snap) snapshot_now();
     last_graph_ = std::move(partial);
@@ -213,7 +210,10 @@ class Engine final : public Simulation {
     const bool final_snap = max_steps_ > 0 && st_.steps >= max_steps_ && !st_.timeline.finished() &&
                             prm_.get_bool("Snapshots.write_final");
     if (final_snap) snapshot_now();
-    if (dom_.on()) report_communication();
+    if (ranks_.on()) {
+      const std::string line = ranks_.communication_line(cells_, st_.p.n, wall_seconds(), st_.steps);
+      if (out_) out_->log_line(line);
+    }
     if (out_) {
       out_->finish(st_.steps, st_.updates, wall_seconds(), static_cast<std::size_t>(eos_.n),
                    st_.p.bytes_per_particle(), riemann_fallbacks(), riemann_retries());
@@ -231,7 +231,7 @@ class Engine final : public Simulation {
     io::CheckpointInfo c = ckpt_.next(path);
     c.wall_seconds = wall_seconds();
     if (out_) c.output = out_->counters();
-    io::write_checkpoint(rank_part(path, dom_.rank), st_, cells_, c, prm_.flat());
+    io::write_checkpoint(Decomposition::part(path, ranks_.rank()), st_, cells_, c, prm_.flat());
     parallel::barrier();
     failpoint::reach("publish");
     ckpt_.written(path, c, parallel::world().root());
@@ -243,18 +243,18 @@ class Engine final : public Simulation {
   // end-of-step record are derived from them exactly as the interrupted run derived them.
   void restore(const std::string& path, const io::CheckpointInfo& info) override {
     int parts = 1;
-    while (std::filesystem::exists(rank_part(path, parts))) ++parts;
-    if (parts != dom_.size)
+    while (std::filesystem::exists(Decomposition::part(path, parts))) ++parts;
+    if (parts != ranks_.size())
       throw config::ParamError(path + ": written by " + std::to_string(parts) + " rank" + (parts > 1 ? "s" : "") +
                                "; restart it on as many (mpirun -np " + std::to_string(parts) + ")");
-    io::read_checkpoint(rank_part(path, dom_.rank), st_, cells_);
-    if (dom_.on()) adopt_restored_cells();
+    io::read_checkpoint(Decomposition::part(path, ranks_.rank()), st_, cells_);
+    if (ranks_.on()) ranks_.adopt(cells_, st_.steps);
     for (int d = 0; d < 3; ++d) cfg_.B0[d] = st_.B0[d];
     if (cfg_.shear.on) {
       cfg_.shear.Lx = st_.box.shear.Lx = st_.box.L[0];
       shear_images(cells_, cfg_.shear);
     }
-    graph_ = tasks::step_graph(cells_, S::passes(cfg_), {}, own_, dests());
+    graph_ = tasks::step_graph(cells_, S::passes(cfg_), {}, ranks_.own(), ranks_.dests());
     eos_ = end_of_step();
     ic_ = StartupFields{};
     resume_ = std::make_unique<io::OutputCounters>(info.output);
@@ -262,7 +262,7 @@ class Engine final : public Simulation {
   }
 
   Totals totals() const override {
-    if (dom_.on()) return eos_.totals;  // a collective: the last step's
+    if (ranks_.on()) return eos_.totals;  // a collective: the last step's
     return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally()).totals;
   }
   // With ranks, this rank's own particles and its halo copies.
@@ -273,10 +273,10 @@ class Engine final : public Simulation {
   double dt_last() const override { return st_.dt_last; }
   long particle_updates() const override { return st_.updates; }
   double wall_seconds() const override { return std::chrono::duration<double>(clock::now() - wall_start_).count(); }
-  long riemann_fallbacks() const override { return dom_.on() ? eos_.fallbacks : st_.faces.fallbacks.load(); }
-  long riemann_retries() const override { return dom_.on() ? eos_.retries : st_.faces.retries.load(); }
-  int max_bin_gap() const override { return dom_.on() ? eos_.bin_gap : st_.bin_gap; }
-  long woken() const override { return dom_.on() ? eos_.woken : st_.woken; }
+  long riemann_fallbacks() const override { return ranks_.on() ? eos_.fallbacks : st_.faces.fallbacks.load(); }
+  long riemann_retries() const override { return ranks_.on() ? eos_.retries : st_.faces.retries.load(); }
+  int max_bin_gap() const override { return ranks_.on() ? eos_.bin_gap : st_.bin_gap; }
+  long woken() const override { return ranks_.on() ? eos_.woken : st_.woken; }
   std::vector<io::Dataset> export_datasets() const override {
     return vpmhd::export_datasets<Dim, S>(particles(), st_.box, cfg_);
   }
@@ -296,7 +296,7 @@ class Engine final : public Simulation {
   std::string crash_record() const {
     std::string note = " (step " + std::to_string(st_.steps + 1) + ", t=" + std::to_string(st_.timeline.time()) +
                        ", MHD.scheme=" + S::name + ", Hydro.scheme=" + prm_.get_string("Hydro.scheme") + ")";
-    if (!out_ || dom_.on()) return note;
+    if (!out_ || ranks_.on()) return note;
     char name[48];
     std::snprintf(name, sizeof name, "/crash_%06ld.hdf5", st_.steps + 1);
     const std::string path = out_->directory() + name;
@@ -306,41 +306,6 @@ class Engine final : public Simulation {
     } catch (const std::exception& w) {
       return note + "; the crash snapshot could not be written: " + w.what();
     }
-  }
-
-  // Between-step exchanges, the end-of-step collective and the halo tasks' packing, per rank;
-  // the largest share and the traffic go into timesteps.txt.
-  struct CommTime {
-    double seconds = 0;
-    long long bytes = 0;
-    long messages = 0;
-    void add(std::chrono::steady_clock::time_point since, double extra = 0, long long b = 0, long m = 0) {
-      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count() + extra;
-      bytes += b;
-      messages += m;
-    }
-  };
-  void report_communication() {
-    double share[2] = {comm_.seconds / std::max(wall_seconds(), 1e-30), -comm_.seconds / std::max(wall_seconds(), 1e-30)};
-    parallel::allreduce_max(share, 2);
-    std::int64_t own = 0;
-    for (int c = 0; c < cells_.n_top; ++c)
-      if (own_[c]) own += cells_.cells[c].count;
-    std::int64_t traffic[4] = {comm_.bytes, comm_.messages, own, static_cast<std::int64_t>(st_.p.n) - own};
-    parallel::allreduce_sum_i64(traffic, 4);
-    std::int64_t peers = static_cast<std::int64_t>(dom_.peers.size());
-    parallel::allreduce_max_i64(&peers, 1);
-    const long steps = std::max<long>(st_.steps, 1);
-    char line[400];
-    std::snprintf(line, sizeof line,
-                  "# ranks: %d, repartitions %ld; communication %.1f %% of the wall time on the busiest rank (%.1f %% on "
-                  "the least); halo copies %.3f per own particle, at most %ld peers; halo tasks sent %lld B in %lld "
-                  "messages per step",
-                  dom_.size, rebalances_, 100 * share[0], -100 * share[1],
-                  static_cast<double>(traffic[3]) / static_cast<double>(std::max<std::int64_t>(traffic[2], 1)),
-                  static_cast<long>(peers), static_cast<long long>(traffic[0] / steps),
-                  static_cast<long long>(traffic[1] / steps));
-    if (out_) out_->log_line(line);
   }
 
   // The end-of-run word on floors and fallbacks; a warning when more than 1 % of the particles
@@ -365,41 +330,14 @@ class Engine final : public Simulation {
       for (std::size_t i = 0; i < p.n; ++i) shear_wrap(cfg_.shear, p, i);
     for (int d = 0; d < Dim; ++d)
       for (std::size_t i = 0; i < p.n; ++i) wrap_position(p.x[d][i], st_.box.L[d]);
-    if (dom_.on()) {
-      parallel::RebuildSpec spec;
-      spec.reach = 1.3 * hmax;
-      spec.target = task_size_;
-      spec.split = split_size_;
-      spec.n_global = n_global_;
-      spec.first = !distributed_;
-      spec.offset = ic_offset_;
-      std::vector<int> sent_to;
-      if (spec.first) spec.sent_to = &sent_to;
-      // Each cell weighs what its owner's tasks on it cost since the last repartition.
-      std::vector<double> cost(cell_ns_.begin(), cell_ns_.end());
-      if (rebalance) {
-        parallel::allreduce_sum(cost.data(), static_cast<int>(cost.size()));
-        spec.cost = &cost;
-        ++rebalances_;
-      }
-      parallel::distribute(p, cells_, dom_, st_.box, spec);
-      if (spec.first) ic_ = send_startup_fields(std::move(ic_), sent_to);
-      if (rebalance || spec.first) {
-        balanced_at_ = st_.steps;
-        work_ns_ = 0;
-      }
-      cell_ns_ = std::vector<std::atomic<long long>>(cells_.n_top);
-      distributed_ = true;
-      own_.assign(cells_.n_top, 0);
-      for (int c = 0; c < cells_.n_top; ++c) own_[c] = dom_.local(c);
+    if (ranks_.on()) {
+      ranks_.distribute(p, cells_, st_.box, 1.3 * hmax, task_size_, split_size_, rebalance, st_.steps, ic_);
     } else {
       cells_ = build_cells(p, st_.box, 1.3 * hmax, task_size_, split_size_);
     }
-    graph_ = tasks::step_graph(cells_, S::passes(cfg_), {}, own_, dests());
+    graph_ = tasks::step_graph(cells_, S::passes(cfg_), {}, ranks_.own(), ranks_.dests());
     st_.drift_since_rebuild = 0;
   }
-
-  const std::vector<std::vector<int>>* dests() const { return dom_.on() ? &dom_.dests : nullptr; }
 
   std::vector<const tasks::Pass*> all_passes() const {
     std::vector<const tasks::Pass*> v{&tasks::pass::density, &tasks::pass::gradient, &tasks::pass::flux};
@@ -409,9 +347,9 @@ class Engine final : public Simulation {
 
   TimeBins<Dim> time_bins() {
     TimeBins<Dim> b{st_, cells_, global_step_};
-    if (!dom_.on()) return b;
-    b.own = &own_;
-    b.sync = [this](std::vector<char>* src) { parallel::halo_bins(st_.p, cells_, dom_, src); };
+    if (!ranks_.on()) return b;
+    b.own = &ranks_.own();
+    b.sync = [this](std::vector<char>* src) { parallel::halo_bins(st_.p, cells_, ranks_.domain(), src); };
     b.min_all = [](int x) {
       std::int64_t v = x;
       parallel::allreduce_min_i64(&v, 1);
@@ -432,30 +370,30 @@ class Engine final : public Simulation {
     r.woken = st_.woken;
     r.bin_gap = st_.bin_gap;
     r.h_capped = st_.h_capped.load() ? 1 : 0;
-    r.work_ns = work_ns_;
+    r.work_ns = ranks_.work_ns();
     r.signal = signals::peek();
     r.checkpoint_time_up = ckpt_.time_up() ? 1 : 0;
     return r;
   }
 
   // The step's record: this rank's own cells and counters, one reduction over the ranks.
-  EndOfStep end_of_step() { return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally(), own_); }
+  EndOfStep end_of_step() { return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally(), ranks_.own()); }
 
   // A snapshot of the current state, when the run writes output. With ranks all ranks call it:
   // each writes its own particles' rows of one file collectively (io::write_snapshot_collective),
   // in rank order, cell by cell within a rank; rank 0 names the file and writes the sidecars.
   void snapshot_now() {
     if (!writing_) return;
-    if (!dom_.on()) {
+    if (!ranks_.on()) {
       if (out_) out_->snapshot(*this, st_.timeline.time());
       return;
     }
     std::string path = out_ ? out_->next_snapshot_path() : std::string();
     parallel::broadcast(path, 0);
-    const Particles own = parallel::own_particles(st_.p, cells_, dom_);
+    const Particles own = parallel::own_particles(st_.p, cells_, ranks_.domain());
     const std::vector<io::Dataset> data = vpmhd::export_datasets<Dim, S>(own, st_.box, cfg_);
     const long long offset = parallel::exclusive_sum(static_cast<long long>(own.n));
-    const io::SnapshotHeader h = io::state_header(*this, Dim, static_cast<long long>(n_global_));
+    const io::SnapshotHeader h = io::state_header(*this, Dim, static_cast<long long>(ranks_.n_global()));
     io::write_snapshot_collective(path, h, data, io::snapshot_params(prm_), io::Slab{offset});
     if (out_) out_->snapshot_written(path, st_.timeline.time(), h.npart, data);
   }
@@ -474,8 +412,7 @@ class Engine final : public Simulation {
     const double step_drift = eos_.v_max * dt;
     if (min_cell_width() - 2.0 * (st_.drift_since_rebuild + step_drift) < 1.1 * eos_.h_max || eos_.h_capped) {
       st_.h_capped = false;
-      rebuild(eos_.h_max, dom_.on() && st_.steps - balanced_at_ >= rebalance_every_ &&
-                              eos_.imbalance() > rebalance_threshold_);
+      rebuild(eos_.h_max, ranks_.rebalance_due(st_.steps, eos_.imbalance()));
     }
     st_.drift_since_rebuild += step_drift;
     hcap_ = min_cell_width() - 2.0 * st_.drift_since_rebuild;
@@ -491,8 +428,8 @@ class Engine final : public Simulation {
     TaskRunner<Dim, S> runner{st_.p, cells_, cfg_, dt_max_, initial};
     records_.clear();
     std::unique_ptr<parallel::StepExchange> ex;
-    if (dom_.on()) ex = std::make_unique<parallel::StepExchange>(dom_, st_.p, cells_, graph->tasks(), !serial_);
-    std::atomic<long long> work{0};
+    if (ranks_.on())
+      ex = std::make_unique<parallel::StepExchange>(ranks_.domain(), st_.p, cells_, graph->tasks(), !serial_);
     const std::function<void(const tasks::Task&)> body = [&](const tasks::Task& t) {
       if (t.type.shape == tasks::Shape::send) {
         ex->send(t);
@@ -507,11 +444,11 @@ class Engine final : public Simulation {
         } catch (const std::exception& e) {
           // The other ranks wait for this one's messages, and its graph for theirs: a task that
           // fails on one rank ends the job here, with the rank and the step named.
-          std::cerr << "rank " << dom_.rank << ": vpmhd: " << e.what() << " (step " << st_.steps + 1
+          std::cerr << "rank " << ranks_.rank() << ": vpmhd: " << e.what() << " (step " << st_.steps + 1
                     << ", t=" << st_.timeline.time() << ", MHD.scheme=" << S::name << ")" << std::endl;
           parallel::abort(1);
         }
-        charge(t, tasks::now_ns() - t0, work);
+        ranks_.charge(t, tasks::now_ns() - t0);
       }
     };
     const tasks::TaskGraph::AsyncBody async = [&](const tasks::Task& t, tasks::TaskGraph::Done done) {
@@ -521,45 +458,12 @@ class Engine final : public Simulation {
     if (ex) {
       const auto t0 = clock::now();
       ex->finish();
-      comm_.add(t0, ex->busy_seconds(), ex->bytes_sent(), ex->messages_sent());
+      ranks_.comm_since(t0, ex->busy_seconds(), ex->bytes_sent(), ex->messages_sent());
     }
-    work_ns_ += work.load();
-  }
-
-  // A task's time to the own cells it works for (halves for a pair of two own cells).
-  void charge(const tasks::Task& t, std::int64_t ns, std::atomic<long long>& work) {
-    work.fetch_add(ns, std::memory_order_relaxed);
-    const bool i = t.ci >= 0 && own_[t.ci], j = t.cj >= 0 && own_[t.cj];
-    if (i && j) {
-      cell_ns_[t.ci].fetch_add(ns / 2, std::memory_order_relaxed);
-      cell_ns_[t.cj].fetch_add(ns - ns / 2, std::memory_order_relaxed);
-    } else if (i || j) {
-      cell_ns_[i ? t.ci : t.cj].fetch_add(ns, std::memory_order_relaxed);
-    }
-  }
-
-  static std::string rank_part(const std::string& path, int rank) {
-    return rank == 0 ? path : path + ".rank" + std::to_string(rank);
-  }
-
-  // The decomposition a restored rank continues with: the owners its checkpoint's cells carry.
-  void adopt_restored_cells() {
-    dom_.owner.assign(cells_.n_top, 0);
-    for (int c = 0; c < cells_.n_top; ++c) dom_.owner[c] = cells_.cells[c].owner;
-    dom_.build_lists(cells_);
-    own_.assign(cells_.n_top, 0);
-    std::int64_t n = 0;
-    for (int c = 0; c < cells_.n_top; ++c)
-      if ((own_[c] = dom_.local(c))) n += cells_.cells[c].count;
-    parallel::allreduce_sum_i64(&n, 1);
-    n_global_ = static_cast<std::size_t>(n);
-    distributed_ = true;
-    balanced_at_ = st_.steps;
-    cell_ns_ = std::vector<std::atomic<long long>>(cells_.n_top);
   }
 
   bool checkpoint_due() {
-    if (!dom_.on()) return ckpt_.due(st_.steps);
+    if (!ranks_.on()) return ckpt_.due(st_.steps);
     const Checkpointer::Agreed a{eos_.signal, eos_.checkpoint_time_up};
     return ckpt_.due(st_.steps, &a);
   }
@@ -576,17 +480,7 @@ class Engine final : public Simulation {
   // Rebuilt from the state, never carried across steps: the cells, the graphs and their traces.
   Cells cells_;
   std::unique_ptr<tasks::TaskGraph> graph_, last_graph_;
-  // With ranks: the decomposition, the own top cells and (rank 0) the gathered particles.
-  parallel::Domain dom_;
-  std::vector<char> own_;
-  bool distributed_ = false;
-  std::size_t ic_offset_ = 0;  // the scene's index of this rank's first initial particle
-  CommTime comm_;
-  double rebalance_threshold_ = 0.1;
-  long rebalance_every_ = 100, balanced_at_ = 0, rebalances_ = 0;
-  std::int64_t work_ns_ = 0;
-  std::vector<std::atomic<long long>> cell_ns_;  // own cells' task time since the last repartition
-  std::size_t n_global_ = 0;
+  Decomposition ranks_;  // with ranks: the owners of the cells, this rank's, their measured costs
   bool writing_ = false;  // run() writes output (every rank knows, rank 0 holds the writer)
   std::vector<tasks::TaskRecord> records_;
   double hcap_ = 0;
