@@ -4,6 +4,7 @@ theory (q Omega / 2 = 0.75 for B0 = sqrt(15)/(8 pi m), m = 4).
 
     /usr/bin/python3 examples/mri_2d/growth.py [--vpmhd BIN] [--schemes vp,direct,cg]
         [--resolution 64] [--layers 0] [--eps 1e-4] [--fit 0.25,1.0] [--out DIR] [--threads N]
+        [--set Section.key=value ...]
 
 Each scheme runs the scene seeded with the growing eigenmode only (Scene.perturbation = 0,
 Scene.eps_p = EPS: its radial velocity amplitude), snapshots every 0.25; --layers L > 0 runs a
@@ -39,7 +40,7 @@ def run(vpmhd, scheme, args, directory):
             "Scene.perturbation=0", f"Scene.eps_p={args.eps}", f"TimeIntegration.time_end={args.fit[1]}",
             f"Snapshots.directory={directory}", "Snapshots.times=[" + ",".join(f"{t:g}" for t in times) + "]"]
     cmd = [vpmhd, "run", "--scene", "mri_2d_netflux", "--quiet", "--overwrite", "--threads", str(args.threads)]
-    for s in sets:
+    for s in sets + args.set:
         cmd += ["--set", s]
     t0 = time.time()
     subprocess.run(cmd, check=True)
@@ -65,6 +66,7 @@ def main(argv=None):
     ap.add_argument("--fit", default="0.25,1.0")
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--out", default="output/mri_growth")
+    ap.add_argument("--set", action="append", default=[], help="a parameter for every run, as vpmhd --set takes it")
     args = ap.parse_args(argv)
     args.fit = [float(v) for v in args.fit.split(",")]
     os.makedirs(args.out, exist_ok=True)
