@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 namespace vpmhd {
 
@@ -87,5 +88,7 @@ class ExactSum {
   double special_ = 0;
   std::int64_t pending_ = 0;
 };
+
+static_assert(std::is_trivially_copyable_v<ExactSum>, "an accumulator travels as bytes");
 
 }  // namespace vpmhd

@@ -160,10 +160,13 @@ void check_duplicates(const Ctx& c, const std::vector<double>& x) {
                                         "); positions must differ");
 }
 
+// Each pass over the particles is a stage of its own (the finite values, then their signs), so
+// that the defect reported is the one a single pass in that order meets first on one rank.
 std::vector<double> masses(Ctx& c, std::size_t n) {
   if (c.find("Masses")) {
-    auto m = c.values("Masses", 1);
-    c.positive("Masses", m, false);
+    std::vector<double> m;
+    stage(c, [&] { m = c.values("Masses", 1); });
+    stage(c, [&] { c.positive("Masses", m, false); });
     return m;
   }
   const double m0 = c.s.header.mass_table0;
@@ -176,8 +179,9 @@ std::vector<double> masses(Ctx& c, std::size_t n) {
 
 std::vector<double> densities(Ctx& c, const CheckedIC& ic) {
   if (c.find("Density")) {
-    auto rho = c.values("Density", 1);
-    c.positive("Density", rho, false);
+    std::vector<double> rho;
+    stage(c, [&] { rho = c.values("Density", 1); });
+    stage(c, [&] { c.positive("Density", rho, false); });
     return rho;
   }
   double volume = 1;
@@ -210,7 +214,7 @@ std::vector<std::uint64_t> particle_ids(Ctx& c, const CheckedIC& ic) {
   const Repeat r = first_repeated_id(id, ic.offset);
   if (r.b >= 0)
     c.bad("/PartType0/ParticleIDs", "particles " + std::to_string(r.a) + " and " + std::to_string(r.b) +
-                                        " share the ID " + std::to_string(static_cast<std::uint64_t>(r.x[0])) +
+                                        " share the ID " + std::to_string(r.id) +
                                         "; IDs must be unique");
   return id;
 }
@@ -238,12 +242,10 @@ CheckedIC check_initial_conditions(const Snapshot& s, const std::string& path, s
   check_extent(c, ic.x, ic.n, ic.dim);
   check_duplicates(c, ic.x);
   stage(c, [&] { ic.v = c.values("Velocities", 3); });
-  stage(c, [&] { ic.m = masses(c, ic.n); });
-  stage(c, [&] {
-    ic.u = c.values("InternalEnergy", 1);
-    c.positive("InternalEnergy", ic.u, true);
-  });
-  stage(c, [&] { ic.rho = densities(c, ic); });
+  ic.m = masses(c, ic.n);
+  stage(c, [&] { ic.u = c.values("InternalEnergy", 1); });
+  stage(c, [&] { c.positive("InternalEnergy", ic.u, true); });
+  ic.rho = densities(c, ic);
   ic.has_B = c.find("MagneticField") != nullptr;
   ic.has_A = c.find("VectorPotential") != nullptr;
   if (ic.has_B) stage(c, [&] { ic.B = c.values("MagneticField", 3); });

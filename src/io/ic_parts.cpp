@@ -64,7 +64,7 @@ Repeat first_repeat(std::vector<Item<Key>> items) {
       if constexpr (std::is_same_v<Key, std::array<double, 3>>)
         r.x = first_of_key.key;
       else
-        r.x[0] = static_cast<double>(first_of_key.key);
+        r.id = first_of_key.key;
     }
   }
   if (!w.on()) return r;

@@ -21,7 +21,8 @@ std::string first_defect(std::int64_t at, const std::string& message);
 // as the file gives them (-1 without).
 struct Repeat {
   std::int64_t a = -1, b = -1, label_a = -1, label_b = -1;
-  std::array<double, 3> x{0, 0, 0};  // the shared position, or the shared ID in x[0]
+  std::array<double, 3> x{0, 0, 0};  // the shared position (positions)
+  std::uint64_t id = 0;              // the shared ID (IDs)
 };
 // Positions: x is 3 per particle; labels may be empty. The same answer on every rank.
 Repeat first_repeated_position(const std::vector<double>& x, std::size_t offset, const std::vector<long long>& labels);

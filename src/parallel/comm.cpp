@@ -4,9 +4,12 @@
 
 #include "parallel/mpi_comms.hpp"
 
+#include <cstddef>
 #include <cstdlib>
+#include <cstring>
 #include <numeric>
 #include <stdexcept>
+#include <vector>
 
 namespace vpmhd::parallel {
 
@@ -79,9 +82,15 @@ void barrier() {
 namespace {
 Combine g_combine = nullptr;  // the combine and size of the reduction in progress (one at a time)
 std::size_t g_size = 0;
+// MPI's buffers need not be aligned for the record's type: the combine works on aligned copies.
 void combine_op(void* in, void* inout, int* len, MPI_Datatype*) {
-  for (int k = 0; k < *len; ++k)
-    g_combine(static_cast<const char*>(in) + k * g_size, static_cast<char*>(inout) + k * g_size);
+  std::vector<std::max_align_t> a((g_size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t)), b(a.size());
+  for (int k = 0; k < *len; ++k) {
+    std::memcpy(a.data(), static_cast<const char*>(in) + k * g_size, g_size);
+    std::memcpy(b.data(), static_cast<char*>(inout) + k * g_size, g_size);
+    g_combine(a.data(), b.data());
+    std::memcpy(static_cast<char*>(inout) + k * g_size, b.data(), g_size);
+  }
 }
 }  // namespace
 

@@ -8,6 +8,7 @@
 
 #include "config/params.hpp"
 #include "io/ic_check.hpp"
+#include "io/ic_parts.hpp"
 #include "io/snapshot.hpp"
 #include "parallel/comm.hpp"
 #include "scenes/mri.hpp"
@@ -279,13 +280,23 @@ InitialConditions from_file(const config::Params& prm) {
   const std::string path = prm.get_string("Scene.ic_file");
   if (path.empty()) throw config::ParamError("Scene.ic_file is not set; Scene.name: ic_file needs an HDF5 file");
   // With ranks each reads and checks its own rows; the checks agree on the first defect.
+  // A read that fails on some ranks only (a value one part holds, a node that cannot read the
+  // file) is agreed on before the checks' collectives, so that every rank stops with it.
   io::CheckedIC c;
   try {
     const parallel::Comm& w = parallel::world();
-    const long long n = io::read_snapshot_header(path).npart;
-    const auto [first, count] = part_of(static_cast<std::size_t>(std::max(n, 0LL)), w.rank, w.size);
-    const io::Rows rows = w.on() ? io::Rows{first, static_cast<long long>(count)} : io::Rows{};
-    c = io::check_initial_conditions(io::read_snapshot(path, rows), path, first);
+    io::Snapshot s;
+    std::size_t first = 0;
+    std::string failed;
+    try {
+      const long long n = io::read_snapshot_header(path).npart;
+      const auto part = part_of(static_cast<std::size_t>(std::max(n, 0LL)), w.rank, w.size);
+      first = part.first;
+      s = io::read_snapshot(path, w.on() ? io::Rows{first, static_cast<long long>(part.second)} : io::Rows{});
+    } catch (const std::runtime_error& e) { failed = e.what(); }
+    failed = io::first_defect(failed.empty() ? io::none : -1, failed);
+    if (!failed.empty()) throw std::runtime_error(failed);
+    c = io::check_initial_conditions(s, path, first);
   } catch (const std::runtime_error& e) { throw config::ParamError(std::string("Scene.ic_file: ") + e.what()); }
   if (parallel::world().root())
     for (const auto& note : c.notes) std::clog << "vpmhd: note: " << path << ": " << note << "\n";

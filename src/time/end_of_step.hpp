@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iterator>
+#include <type_traits>
 #include <vector>
 
 #include "core/exact_sum.hpp"
@@ -156,6 +157,8 @@ CellTally tally_cell(const Particles& p, const PhysicsConfig& cfg, int first, in
   }
   return t;
 }
+
+static_assert(std::is_trivially_copyable_v<StepRecord>, "the record travels as bytes");
 
 inline void StepRecord::merge(const void* from, void* into) {
   const auto& a = *static_cast<const StepRecord*>(from);

@@ -16,8 +16,9 @@ ranks of one thread each, then asserts:
                 another rank count is refused with exit status 2;
   ics           an IC file (a vpmhd snapshot with its rows shuffled) read in parts, each rank its own
                 rows: 10 individual steps on 3 ranks bitwise the 1-rank run; a defect in the last
-                rank's rows, and positions and IDs repeated across parts, give on 3 ranks the exit
-                status and the one error line one rank gives;
+                rank's rows, positions and IDs repeated across parts, two defects in two passes
+                over different parts, and a read error in one part only give on 3 ranks the exit
+                status and the one error line one rank gives (and no hang);
   errors        a bad parameter under mpirun: exit status 2 and one error line, not one per rank;
                 a task that fails inside a step ends the job with the rank named, without a hang.
 """
@@ -213,9 +214,31 @@ elif args.case == "ics":
             g[name][...] = a
         return f
 
+    def two_defects(g):  # a sign on rank 0's rows, a non-finite value on the last rank's
+        m = g["Masses"][:]
+        m[1], m[-1] = -1.0, np.nan
+        g["Masses"][...] = m
+
+    big = 2**53 + 1  # not a double: the message must print it exactly
+
+    def big_ids(g):
+        ids = np.arange(big, big + len(g["ParticleIDs"]), dtype=np.uint64)
+        ids[-2] = ids[1]
+        del g["ParticleIDs"]
+        g["ParticleIDs"] = ids
+
+    def beyond_int64(g):  # a read error in the last rank's rows only
+        ids = g["ParticleIDs"][:].astype(np.uint64)
+        ids[-1] = 2**63 + 5
+        del g["ParticleIDs"]
+        g["ParticleIDs"] = ids
+
     defects = {"negative density in the last rank's rows": set_row("Density", -3, lambda a: -1.0),
                "a position repeated across parts": set_row("Coordinates", -1, lambda a: a[0]),
-               "an ID repeated across parts": set_row("ParticleIDs", -2, lambda a: a[1])}
+               "an ID repeated across parts": set_row("ParticleIDs", -2, lambda a: a[1]),
+               "a negative mass before a non-finite one": two_defects,
+               "a repeated ID above 2^53": big_ids,
+               "an ID beyond int64 in the last rank's rows": beyond_int64}
     for what, change in defects.items():
         path = ic_with(what.replace(" ", "_").replace("'", ""), change)
         out = []
@@ -223,11 +246,16 @@ elif args.case == "ics":
             cmd = ([] if ranks == 1 else mpirun(3)) + [args.vpmhd, "run", "--scene", "ic_file", "--quiet", "--threads", "1"]
             for s_ in sets[1:] + [f'Scene.ic_file="{path}"', f'Snapshots.directory="{os.path.join(work, "bad")}"']:
                 cmd += ["--set", s_]
-            p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-            out.append((p.returncode, [l for l in p.stderr.splitlines() if "Scene.ic_file" in l]))
+            try:
+                p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+                out.append((p.returncode, [l for l in p.stderr.splitlines() if "Scene.ic_file" in l]))
+            except subprocess.TimeoutExpired:
+                out.append((None, ["hung"]))
         check(out[0][0] == 2 and out[1][0] == 2, f"{what}: exit status {out[0][0]} on 1 rank, {out[1][0]} on 3")
         check(len(out[1][1]) == 1 and out[1][1] == out[0][1],
               f"{what}: the same one line on 3 ranks as on 1: {out[1][1]} / {out[0][1]}")
+        if what == "a repeated ID above 2^53":
+            check(str(big + 1) in out[0][1][0], f"{what}: the ID printed exactly ({big + 1})")
 
 elif args.case == "errors":
     cmd = mpirun(2) + [args.vpmhd, "run", "--scene", "orszag_tang_2d", "--set", "Hydro.scheme=sph"]
