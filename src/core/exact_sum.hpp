@@ -35,6 +35,8 @@ class ExactSum {
     if (++pending_ == (1 << 30)) normalise();
   }
 
+  void add(const ExactSum& o) { merge(o); }
+
   // The exact sum of two accumulators (the reduction's combine).
   void merge(const ExactSum& o) {
     ExactSum a = o;

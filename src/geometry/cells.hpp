@@ -52,6 +52,14 @@ struct Cells {
   int top_index(const std::array<int, 3>& c) const { return (c[2] * n[1] + c[1]) * n[0] + c[0]; }
 };
 
+// f(i) for every particle of the top cells `own` marks (every top cell when `own` is empty).
+template <class F>
+void for_own_particles(const Cells& cs, const std::vector<char>& own, F&& f) {
+  for (int c = 0; c < cs.n_top; ++c)
+    if (own.empty() || own[c])
+      for (int i = cs.cells[c].first; i < cs.cells[c].first + cs.cells[c].count; ++i) f(i);
+}
+
 // Sort the particles into cells (they are permuted in place, stably) and build the trees.
 // `reach` is the largest search radius any interaction may need before the next rebuild;
 // `target` the wanted particles per top cell, of `n_grid` particles in all (0: p.n; with ranks,

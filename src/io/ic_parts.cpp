@@ -36,6 +36,16 @@ std::uint64_t hash_of(const std::array<double, 3>& x) {
 }
 std::uint64_t hash_of(std::uint64_t id) { return mix(id); }
 
+// The lowest rank whose `key` is the smallest over the ranks, or -1 when every key is `none`.
+int holder_of_least(std::int64_t key) {
+  std::int64_t least = key;
+  parallel::allreduce_min_i64(&least, 1);
+  if (least == none) return -1;
+  std::int64_t who = key == least ? parallel::world().rank : none;
+  parallel::allreduce_min_i64(&who, 1);
+  return static_cast<int>(who);
+}
+
 // Each item to the rank its key's hash names, so equal keys meet on one rank; then, there, the
 // first repeat; then the smallest over the ranks.
 template <class Key>
@@ -68,12 +78,10 @@ Repeat first_repeat(std::vector<Item<Key>> items) {
     }
   }
   if (!w.on()) return r;
+  const int who = holder_of_least(r.b < 0 ? none : r.b);
+  if (who < 0) return Repeat{};
   std::string bytes(reinterpret_cast<const char*>(&r), sizeof r);
-  std::int64_t b = r.b < 0 ? none : r.b;
-  parallel::allreduce_min_i64(&b, 1);
-  std::int64_t who = (r.b < 0 ? none : r.b) == b ? w.rank : none;
-  parallel::allreduce_min_i64(&who, 1);
-  parallel::broadcast(bytes, static_cast<int>(who == none ? 0 : who));
+  parallel::broadcast(bytes, who);
   std::memcpy(&r, bytes.data(), sizeof r);
   return r;
 }
@@ -83,13 +91,10 @@ Repeat first_repeat(std::vector<Item<Key>> items) {
 std::string first_defect(std::int64_t at, const std::string& message) {
   const parallel::Comm& w = parallel::world();
   if (!w.on()) return at == none ? std::string() : message;
-  std::int64_t first = at;
-  parallel::allreduce_min_i64(&first, 1);
-  if (first == none) return {};
-  std::int64_t who = at == first ? w.rank : none;
-  parallel::allreduce_min_i64(&who, 1);
+  const int who = holder_of_least(at);
+  if (who < 0) return {};
   std::string m = message;
-  parallel::broadcast(m, static_cast<int>(who));
+  parallel::broadcast(m, who);
   return m;
 }
 

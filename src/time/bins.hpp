@@ -29,9 +29,8 @@ struct TimeBins {
   bool owned(int c) const { return !own || (*own)[c]; }
   template <class F>
   void for_own(F&& f) const {
-    for (int c = 0; c < cs.n_top; ++c)
-      if (owned(c))
-        for (int i = cs.cells[c].first; i < cs.cells[c].first + cs.cells[c].count; ++i) f(i);
+    static const std::vector<char> every;
+    for_own_particles(cs, own ? *own : every, f);
   }
 
   // New bins for the active particles at tick ti_now; `segment_end` when ti_now is an output

@@ -66,7 +66,27 @@ struct StepRecord {
   std::int64_t fallbacks = 0, retries = 0, woken = 0, work_sum = 0;              // summed
   std::int64_t bin_gap = 0, h_capped = 0, work_max = 0, signal = 0, time_up = 0;  // maxima
 
-  void add(const CellTally& t) {
+  void add(const CellTally& t) { fold(t); }
+  void add(const RankTally& r) {
+    fallbacks += r.fallbacks;
+    retries += r.retries;
+    woken += r.woken;
+    work_sum += r.work_ns;
+    bin_gap = std::max(bin_gap, r.bin_gap);
+    h_capped = std::max(h_capped, r.h_capped);
+    work_max = std::max(work_max, r.work_ns);
+    signal = std::max(signal, r.signal);
+    time_up = std::max(time_up, r.checkpoint_time_up);
+  }
+  // The combine of the reduction (parallel::Combine).
+  static void merge(const void* from, void* into);
+  EndOfStep finish(int ranks) const;
+
+ private:
+  // A cell's tally or another rank's record (the same names; a sum is a double in one, an exact
+  // sum in the other): an empty one changes nothing.
+  template <class T>
+  void fold(const T& t) {
     if (t.n == 0) return;
     add_min(t.ti_min, t.at_min);
     n += t.n;
@@ -84,22 +104,6 @@ struct StepRecord {
     divsum.add(t.divsum);
     ownsum.add(t.ownsum);
   }
-  void add(const RankTally& r) {
-    fallbacks += r.fallbacks;
-    retries += r.retries;
-    woken += r.woken;
-    work_sum += r.work_ns;
-    bin_gap = std::max(bin_gap, r.bin_gap);
-    h_capped = std::max(h_capped, r.h_capped);
-    work_max = std::max(work_max, r.work_ns);
-    signal = std::max(signal, r.signal);
-    time_up = std::max(time_up, r.checkpoint_time_up);
-  }
-  // The combine of the reduction (parallel::Combine).
-  static void merge(const void* from, void* into);
-  EndOfStep finish(int ranks) const;
-
- private:
   // Particles ending at the earliest time: a later minimum's counts are dropped, an equal one's added.
   void add_min(std::int64_t t, const std::int64_t* counts) {
     if (t > ti_min) return;
@@ -163,23 +167,10 @@ static_assert(std::is_trivially_copyable_v<StepRecord>, "the record travels as b
 inline void StepRecord::merge(const void* from, void* into) {
   const auto& a = *static_cast<const StepRecord*>(from);
   auto& r = *static_cast<StepRecord*>(into);
-  if (a.n > 0) r.add_min(a.ti_min, a.at_min);
-  r.n += a.n;
-  r.floored += a.floored;
-  r.dual += a.dual;
-  r.v2max = std::max(r.v2max, a.v2max);
-  r.h_max = std::max(r.h_max, a.h_max);
-  r.divb_max = std::max(r.divb_max, a.divb_max);
-  r.own_max = std::max(r.own_max, a.own_max);
-  r.mass.merge(a.mass);
-  for (int d = 0; d < 3; ++d) r.mom[d].merge(a.mom[d]);
-  r.e_all.merge(a.e_all);
-  r.e_kin.merge(a.e_kin);
-  r.e_mag.merge(a.e_mag);
-  r.divsum.merge(a.divsum);
-  r.ownsum.merge(a.ownsum);
-  r.add(RankTally{a.fallbacks, a.retries, a.woken, a.bin_gap, a.h_capped, 0, a.signal, a.time_up});
-  r.work_sum += a.work_sum;
+  r.fold(a);
+  r.add(RankTally{.fallbacks = a.fallbacks, .retries = a.retries, .woken = a.woken, .bin_gap = a.bin_gap,
+                  .h_capped = a.h_capped, .work_ns = 0, .signal = a.signal, .checkpoint_time_up = a.time_up});
+  r.work_sum += a.work_sum;  // the work is summed and maximised apart: work_ns above is one rank's
   r.work_max = std::max(r.work_max, a.work_max);
 }
 

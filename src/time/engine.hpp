@@ -325,18 +325,18 @@ class Engine final : public Simulation {
     Particles& p = st_.p;
     Integrator<Dim, S> I{p, cfg_};
     const std::int64_t now = st_.timeline.tick();
-    // This rank's particles only: the halo copies are replaced by their owners' after the rebuild.
-    const std::vector<char>& own = ranks_.own();
-    for (int c = 0; c < (own.empty() ? 1 : cells_.n_top); ++c) {
-      if (!own.empty() && !own[c]) continue;
-      const std::size_t lo = own.empty() ? 0 : static_cast<std::size_t>(cells_.cells[c].first);
-      const std::size_t hi = own.empty() ? p.n : lo + static_cast<std::size_t>(cells_.cells[c].count);
-      for (std::size_t i = lo; i < hi; ++i) {
-        I.drift(i, now, st_.timeline.tick_size());
-        if (cfg_.shear.on) shear_wrap(cfg_.shear, p, i);
-        for (int d = 0; d < Dim; ++d) wrap_position(p.x[d][i], st_.box.L[d]);
-      }
-    }
+    auto settle = [&](std::size_t i) {
+      I.drift(i, now, st_.timeline.tick_size());
+      if (cfg_.shear.on) shear_wrap(cfg_.shear, p, i);
+      for (int d = 0; d < Dim; ++d) wrap_position(p.x[d][i], st_.box.L[d]);
+    };
+    // This rank's particles only: the halo copies are replaced by their owners' after the
+    // rebuild. With one rank, or before the first distribution, there is no halo (and, at
+    // start-up, no cells yet).
+    if (ranks_.own().empty())
+      for (std::size_t i = 0; i < p.n; ++i) settle(i);
+    else
+      for_own_particles(cells_, ranks_.own(), settle);
     if (ranks_.on()) {
       ranks_.distribute(p, cells_, st_.box, 1.3 * hmax, task_size_, split_size_, rebalance, st_.steps, ic_);
     } else {

@@ -78,19 +78,16 @@ template <int Dim, class S>
 void reset_initial_energy(Particles& p, const PhysicsConfig& cfg, StartupFields& su, const Cells& cs,
                           const std::vector<char>& own) {
   const int nc = p.n_cons;
-  for (int cell = 0; cell < cs.n_top; ++cell) {
-    if (!own.empty() && !own[cell]) continue;
-    for (int i = cs.cells[cell].first; i < cs.cells[cell].first + cs.cells[cell].count; ++i) {
-      const std::size_t k = su.index.at(p.id[i]);
-      double* c = &p.cons[i * nc];
-      double v2 = 0;
-      for (int d = 0; d < 3; ++d) v2 += p.v[d][i] * p.v[d][i];
-      S::template reset_field<Dim>(p, su.B[k], i);
-      const double em = S::template magnetic_energy<Dim>(p, cfg, i);
-      c[C_ENERGY] = c[C_MASS] * (su.u[k] + 0.5 * v2) + em;
-      p.entropy[i] = entropy_of(su.u[k], c[C_MASS] / p.volume[i], cfg);
-    }
-  }
+  for_own_particles(cs, own, [&](int i) {
+    const std::size_t k = su.index.at(p.id[i]);
+    double* c = &p.cons[i * nc];
+    double v2 = 0;
+    for (int d = 0; d < 3; ++d) v2 += p.v[d][i] * p.v[d][i];
+    S::template reset_field<Dim>(p, su.B[k], i);
+    const double em = S::template magnetic_energy<Dim>(p, cfg, i);
+    c[C_ENERGY] = c[C_MASS] * (su.u[k] + 0.5 * v2) + em;
+    p.entropy[i] = entropy_of(su.u[k], c[C_MASS] / p.volume[i], cfg);
+  });
   su = StartupFields{};
 }
 
