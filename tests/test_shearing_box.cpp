@@ -129,43 +129,43 @@ double fitted_rate(const std::vector<double>& t, const std::vector<double>& a) {
 
 }  // namespace
 
-// The channel mode does not depend on x, so a radially narrow box (16 lattice layers) holds the
-// same discrete problem as the full box for a sixth of the cost (the full 128^2 box gives the same
-// rate to four digits). At 64 per unit length the numerical dissipation of every scheme leaves the
-// rate more than 5 % short (examples/mri_2d/growth.py); at 128 vp is within it. The fit stops at
-// t = 1: on a perfect lattice a grid-scale mode (vertical wavenumber N/2 - 4) grows from round-off
-// and reaches the channel mode's amplitude near t = 1.5, with or without the shearing-box sources.
-TEST_CASE("the MRI channel mode grows at the rate of linear ideal-MRI theory (vp, 128 per unit length)",
+// The scene's numerics (Wendland C4, no per-particle slope limiter; docs/shearing_box.md) are
+// what lets 16 particles per wavelength reach the linear rate: with the shock tests' cubic spline
+// and limiter every scheme is more than 5 % short at 64 (vp -13 %, direct and cg -39 %). The fit
+// stops at t = 1: on a perfect lattice a grid-scale mode (vertical wavenumber N/2 - 4) grows from
+// round-off and reaches the channel mode's amplitude near t = 1.5, with or without the sources.
+TEST_CASE("the MRI channel mode grows at the rate of linear ideal-MRI theory (vp, direct, cg at 64x64)",
           "[validation][shearing_box][mri]") {
   const double T = 1.0;
-  auto sim = test::quiet_sim(
-      "mri_2d_netflux",
-      {"MHD.scheme=vp", "Scene.resolution=128", "Scene.slab_layers=16", "Scene.perturbation=0", "Scene.eps_p=1e-4",
-       "TimeIntegration.time_end=" + std::to_string(T), "Snapshots.times=[]", "Runtime.threads=2"});
-  sim->initialise();
-  const double B0 = mri_b0(4), k = 8 * std::numbers::pi;
-  const double theory = mri_growth_rate(sim->box().shear, k, B0);
-  const double py0 = sim->totals().momentum[1], m0 = sim->totals().mass;
-  std::vector<double> t, a;
-  double next = 0.25;
-  for (bool more = true; more;) {
-    more = sim->step();
-    if (sim->time() >= next - 1e-12) {
-      t.push_back(sim->time());
-      a.push_back(channel_amplitude(*sim, k));
-      next += 0.25;
+  for (const std::string scheme : {"vp", "direct", "cg"}) {
+    auto sim = test::quiet_sim(
+        "mri_2d_netflux", {"MHD.scheme=" + scheme, "Scene.resolution=64", "Scene.perturbation=0", "Scene.eps_p=1e-4",
+                           "TimeIntegration.time_end=" + std::to_string(T), "Snapshots.times=[]", "Runtime.threads=2"});
+    sim->initialise();
+    const double B0 = mri_b0(4), k = 8 * std::numbers::pi;
+    const double theory = mri_growth_rate(sim->box().shear, k, B0);
+    const double py0 = sim->totals().momentum[1], m0 = sim->totals().mass;
+    std::vector<double> t, a;
+    double next = 0.25;
+    for (bool more = true; more;) {
+      more = sim->step();
+      if (sim->time() >= next - 1e-12) {
+        t.push_back(sim->time());
+        a.push_back(channel_amplitude(*sim, k));
+        next += 0.25;
+      }
     }
+    const double rate = fitted_rate(t, a);
+    const double dpy = sim->totals().momentum[1] - py0, dm = sim->totals().mass - m0;
+    WARN("mri_2d_netflux " << scheme << ", 64^2, m = 4 channel mode, t in [0.25, " << T << "]: fitted growth rate "
+                           << rate << ", theory " << theory << " (" << 100 * (rate / theory - 1)
+                           << " %); change of mass " << dm << ", vertical momentum " << dpy);
+    CHECK(t.size() == 4);
+    CHECK(theory == Approx(0.75).epsilon(1e-12));  // B0 = sqrt(15)/(8 pi m) makes m = 4 the fastest mode
+    CHECK(rate == Approx(theory).epsilon(0.05));
+    CHECK(std::fabs(dm) < 1e-14);
+    CHECK(std::fabs(dpy) < 1e-14);
   }
-  const double rate = fitted_rate(t, a);
-  const double dpy = sim->totals().momentum[1] - py0, dm = sim->totals().mass - m0;
-  WARN("mri_2d_netflux vp, 128 x 16 layers, m = 4 channel mode, t in [0.25, "
-       << T << "]: fitted growth rate " << rate << ", theory " << theory << " (" << 100 * (rate / theory - 1)
-       << " %); change of mass " << dm << ", vertical momentum " << dpy);
-  CHECK(t.size() == 4);
-  CHECK(theory == Approx(0.75).epsilon(1e-12));  // B0 = sqrt(15)/(8 pi m) makes m = 4 the fastest mode
-  CHECK(rate == Approx(theory).epsilon(0.05));
-  CHECK(std::fabs(dm) < 1e-14);
-  CHECK(std::fabs(dpy) < 1e-14);
 }
 
 namespace {

@@ -11,6 +11,9 @@ ShearingBox:
   gauge: periodic
 Hydro:
   scheme: mfm
+  slope_limiter_beta: 0.0   # the scene's numerics (docs/shearing_box.md): no per-particle limiter,
+Kernel:
+  type: wendland_c4         # and Wendland C4, reach the linear rate at 16 particles per wavelength
 MHD:
   scheme: vp
 TimeIntegration:

@@ -423,6 +423,8 @@ const std::vector<SceneInfo>& scene_list() {
         {"Scene.perturbation", "0.005"},
         {"Scene.eps_p", "0.0"},
         {"Hydro.gamma", "1.6666666666666667"},
+        {"Kernel.type", "wendland_c4"},
+        {"Hydro.slope_limiter_beta", "0.0"},
         {"MHD.scheme", "vp"},
         {"TimeIntegration.time_end", "10.0"},
         {"Snapshots.times", "[2.0, 4.0, 6.0, 8.0, 10.0]"},
