@@ -34,6 +34,18 @@ def particles(n, a, b, seed=3):
     return centre.particle_centre(snap)[0]
 
 
+def crowded(n, extra, seed=3):
+    """The round spot's particles with `extra` more inside one spacing of the centre."""
+    g = (np.arange(n) + 0.5) / n
+    x, y = np.meshgrid(g, g, indexing="xy")
+    rng = np.random.default_rng(seed)
+    pos = np.stack([x.ravel(), y.ravel()], axis=1) + rng.uniform(-0.2, 0.2, (n * n, 2)) / n
+    pos = np.vstack([pos, 0.5 + rng.uniform(-0.7, 0.7, (extra, 2)) / n])
+    snap = {"BoxSize": np.array([1.0, 1.0, 1.0]), "Coordinates": np.c_[pos, np.zeros(len(pos))],
+            "Pressure": spot(pos[:, 0], pos[:, 1], 0.03, 0.03)}
+    return centre.particle_centre(snap)[0]
+
+
 def mesh(n, a, b):
     g = (np.arange(n) + 0.5) / n
     x, y = np.meshgrid(g, g, indexing="xy")
@@ -61,6 +73,12 @@ def main():
         check(f"{label}: closed region", float(c["open"]), 0, 0)
     r = particles(256, 0.03, 0.03)
     check("round spot, particles 256^2: aspect", r["aspect"], 1.0, 1.1)
+    # The centre is a corner of the lattice: 12 points lie within 2 spacings of it and the four
+    # at 2.12 spacings can be moved inside by the +-0.2 jitter, so 12 to 16 points, 0.95 to 1.27
+    # of the 4 pi a uniform distribution puts there.
+    check("jittered lattice, particles 256^2: crowding", r["crowding"], 12 / (4 * math.pi), 16 / (4 * math.pi))
+    check("lattice with 20 points added at the centre: crowding - jittered lattice's",
+          crowded(256, 20)["crowding"] - r["crowding"], 20 / (4 * math.pi) - 1e-12, 20 / (4 * math.pi) + 1e-12)
     return 1 if failures else 0
 
 

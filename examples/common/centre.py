@@ -13,6 +13,10 @@ region is found identically for both:
   major, minor   4 sqrt(l1), 4 sqrt(l2): the full axes of the ellipse of the same moments
   angle     the direction of the major axis, degrees from +x
   open      the region reaches the window's edge (then its size is a lower bound)
+  crowding  (particles only) the particles within R_CROWD = 2 spacings of the centre over the
+            4 pi a uniform distribution puts there: particle paths converging on the X-point
+            raise it; in MFV, where mass leaves through the faces, the crowded particles' volumes
+            and with them the time step collapse (docs/vp.md, "vp-MFV's step at the centre")
 
     from centre import particle_centre, mesh_centre
     particle_centre(snap) -> dict;  mesh_centre(ref) -> dict (ref: dict of numpy arrays x, y, P)
@@ -26,6 +30,7 @@ CENTRE = (0.5, 0.5)
 R_PEAK = 0.02
 WINDOW = (0.35, 0.65)
 GRID = 301  # window samples per side: 0.001 apart, a quarter of a 1024^2 spacing
+R_CROWD = 2.0  # spacings
 
 
 def window_grid(n=GRID):
@@ -82,6 +87,8 @@ def particle_centre(snap, n=GRID):
     grid = P[idx].reshape(gx.shape)
     out = shape_of(grid, s, P[k], CENTRE + d[k])
     out["spacing"] = float(np.sqrt(box.prod() / len(pos)))
+    rc = R_CROWD * out["spacing"]
+    out["crowding"] = float(np.count_nonzero(r < rc) / (np.pi * R_CROWD ** 2))
     return out, (s, grid)
 
 
@@ -109,4 +116,5 @@ def describe(c):
     return (f"peak {c['peak']:.3f}, aspect {c['aspect']:.2f}, major {c['major']:.4f}, "
             f"minor {c['minor']:.4f} ({c['major'] / c['spacing']:.1f} x "
             f"{c['minor'] / c['spacing']:.1f} spacings), angle {c['angle']:.0f} deg"
-            + (", open" if c["open"] else ""))
+            + (", open" if c["open"] else "")
+            + (f", crowding {c['crowding']:.2f}" if "crowding" in c else ""))

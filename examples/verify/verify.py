@@ -986,6 +986,7 @@ def markdown_tables(data):
                     other.append(f"half-peak region aspect {c['aspect']:.2f}, "
                                  f"{c['major'] / c['spacing']:.0f}x{c['minor'] / c['spacing']:.0f} "
                                  "spacings" + (" (open)" if c["open"] else "")
+                                 + (f", crowding {c['crowding']:.2f}" if "crowding" in c else "")
                                  + (f" (reference aspect {e['centre_reference']['aspect']:.2f})"
                                     if "centre_reference" in e else ""))
             if "sym" in e:
