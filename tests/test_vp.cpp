@@ -75,6 +75,26 @@ double max_dbx(const std::string& scene, const std::string& scheme, int res) {
   return m;
 }
 
+// The density of a lattice scene by lattice index (IDs are 1 + ix + n iy).
+std::vector<double> density_by_lattice_index(const Simulation& sim) {
+  const auto ds = sim.export_datasets();
+  const auto& R = test::field(ds, "Density");
+  const auto& ID = test::field(ds, "ParticleIDs");
+  std::vector<double> rho(R.rows);
+  for (std::size_t i = 0; i < R.rows; ++i) rho[static_cast<std::size_t>(ID.i[i] - 1)] = R.f[i];
+  return rho;
+}
+
+// max |rho(x) - rho(1 - x)| / rho(x) on an n x n lattice: Orszag-Tang's point symmetry.
+double point_asymmetry(const std::vector<double>& rho, int n) {
+  double sym = 0;
+  for (int k = 0; k < n * n; ++k) {
+    const int ix = k % n, iy = k / n, mk = (n - 1 - ix) + (n - 1 - iy) * n;
+    sym = std::max(sym, std::fabs(rho[k] - rho[mk]) / rho[k]);
+  }
+  return sym;
+}
+
 }  // namespace
 
 TEST_CASE("discrete div of the discrete curl of A", "[unit][vp]") {
@@ -250,19 +270,13 @@ TEST_CASE("same-step slopes keep Orszag-Tang conservative and point-symmetric an
     sim->initialise();
     const Totals t0 = sim->totals();
     while (sim->step()) {}
-    const auto ds = sim->export_datasets();
-    const auto& R = test::field(ds, "Density");
-    const auto& ID = test::field(ds, "ParticleIDs");
-    std::vector<double> rho(R.rows);  // by lattice index (IDs are 1 + ix + n iy)
-    for (std::size_t i = 0; i < R.rows; ++i) rho[static_cast<std::size_t>(ID.i[i] - 1)] = R.f[i];
-    return std::make_tuple(std::fabs(sim->totals().mass - t0.mass) / t0.mass, rho);
+    return std::make_tuple(std::fabs(sim->totals().mass - t0.mass) / t0.mass, density_by_lattice_index(*sim));
   };
   const auto [dm0, rho0] = run(false);
   const auto [dm1, rho1] = run(true);
-  double sym = 0, diff = 0, norm = 0;
+  const double sym = point_asymmetry(rho1, n);
+  double diff = 0, norm = 0;
   for (int k = 0; k < n * n; ++k) {
-    const int ix = k % n, iy = k / n, mk = (n - 1 - ix) + (n - 1 - iy) * n;
-    sym = std::max(sym, std::fabs(rho1[k] - rho1[mk]) / rho1[k]);
     diff += std::fabs(rho1[k] - rho0[k]);
     norm += rho0[k];
   }
@@ -272,4 +286,47 @@ TEST_CASE("same-step slopes keep Orszag-Tang conservative and point-symmetric an
   CHECK(sym < 1e-9);   // the new pass is as symmetric as the others: round-off only
   CHECK(diff / norm > 1e-6);  // the slopes do change
   CHECK(diff / norm < 0.01);  // by less than the scheme's own error at this resolution
+}
+
+// MHD.vp_resistivity (docs/vp.md, "The Orszag-Tang centre"): A_z diffuses only where the sheet
+// switch opens. The Brookshaw sum is antisymmetric in the pair and the switch is per particle,
+// so mass and the point symmetry stay as the scheme keeps them; the field energy it removes
+// stays in E as heat, so the total changes only through the changed flow.
+TEST_CASE("the sheet-restricted resistivity removes field energy, conserves, keeps Orszag-Tang point-symmetric",
+          "[regression][vp]") {
+  const int n = 32;
+  auto run = [&](const std::string& alpha) {
+    auto sim = test::quiet_sim("orszag_tang_2d", {"Scene.resolution=32", "MHD.scheme=vp",
+                                                  "TimeIntegration.time_end=0.5", "MHD.vp_resistivity=" + alpha});
+    sim->initialise();
+    const Totals t0 = sim->totals();
+    while (sim->step()) {}
+    return std::make_tuple(t0, sim->totals(), density_by_lattice_index(*sim));
+  };
+  const auto [a0, e0, rho0] = run("0");
+  const auto [a1, e1, rho1] = run("0.1");
+  const double sym = point_asymmetry(rho1, n);
+  const double dmag = 1 - e1.e_mag / e0.e_mag, de = std::fabs(e1.e_total() - e0.e_total()) / e0.e_total();
+  WARN("OT 32^2 t = 0.5, alpha 0.1: E_mag " << e1.e_mag << " against " << e0.e_mag << " without (" << 100 * dmag
+                                           << " % less); total energy differs by " << de << "; point symmetry " << sym);
+  CHECK(std::fabs(e1.mass - a1.mass) / a1.mass < 1e-13);  // MFM: no mass flux
+  CHECK(sym < 1e-9);
+  CHECK(dmag > 0.01);  // measured 2.9 %: the sheets of the vortex lose field
+  CHECK(dmag < 0.1);   // and only they: the field elsewhere is kept
+  CHECK(de < 1e-3);    // measured 9e-5: the field's loss is heat
+}
+
+TEST_CASE("the sheet-restricted resistivity is refused where it is not defined", "[unit][vp]") {
+  auto msg = [](const std::string& scene, std::vector<std::string> sets) {
+    try {
+      auto sim = test::quiet_sim(scene, std::move(sets));
+    } catch (const config::ParamError& e) { return std::string(e.what()); }
+    return std::string();
+  };
+  CHECK(msg("orszag_tang_3d", {"Scene.resolution=8", "MHD.vp_resistivity=0.1"}).find("MHD.vp_resistivity") !=
+        std::string::npos);
+  CHECK(msg("orszag_tang_2d", {"Scene.resolution=16", "MHD.scheme=direct", "MHD.vp_resistivity=0.1"})
+            .find("MHD.scheme=vp in 2D") != std::string::npos);
+  CHECK(msg("mri_2d", {"Scene.resolution=16", "MHD.vp_resistivity=0.1"}).find("shearing box") != std::string::npos);
+  CHECK(msg("orszag_tang_2d", {"Scene.resolution=16", "MHD.scheme=vp", "MHD.vp_resistivity=0.1"}).empty());
 }

@@ -78,6 +78,10 @@ std::vector<ParamSpec> build() {
            {"volume", "kernel"}),
       flag("MHD.vp_same_step_slopes", "false",
            "reconstruct the smoothed B and its pressure with their own gradients, taken after the smoothing (vp, ep)"),
+      real("MHD.vp_resistivity", "0", 0, 10,
+           "alpha of a resistivity on A_z restricted to current sheets, eta = alpha s c_f L / 2 (vp in 2D; 0: off)"),
+      real("MHD.vp_resistivity_threshold", "2", 0, 1000,
+           "the sheet switch s ramps from 0 where L |lap A_z| / |B| is this to 1 two above it"),
       reals("MHD.B0", "[]", -inf, inf, "mean field kept apart from A' for vp in periodic boxes; [] = scene default"),
 
       // ShearingBox

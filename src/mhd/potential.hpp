@@ -21,11 +21,13 @@ namespace vpmhd::mhd {
 template <class Derived>
 struct SmoothedPotential : FieldFaces {
   // aux layout: B_d (3), smoothing numerator (3), denominator, specific energy without the
-  // magnetic part at the predicted state.
-  static constexpr int AUX_BD = 0, AUX_NUM = 3, AUX_DEN = 6, AUX_EK = 7;
+  // magnetic part at the predicted state; for a scheme with the sheet-restricted resistivity
+  // (`resistive`), the Laplacian of A_z and then the rate eta lap A_z the next drifts apply.
+  static constexpr int AUX_BD = 0, AUX_NUM = 3, AUX_DEN = 6, AUX_EK = 7, AUX_LAP = 8;
+  static constexpr bool resistive = false;
   template <int Dim>
   static constexpr int n_aux() {
-    return 8;
+    return Derived::resistive ? 9 : 8;
   }
   static constexpr int n_cons = C_MPSI + 1;  // no V B: B follows from the potentials
 
@@ -86,6 +88,7 @@ struct SmoothedPotential : FieldFaces {
       a[AUX_NUM + d] = 0;
     }
     a[AUX_DEN] = 0;
+    if constexpr (Derived::resistive) a[AUX_LAP] = 0;
   }
 
   // The smoothing sums of Eq. 19-20: the particle's own term, each neighbour pair, the ghost.
@@ -116,6 +119,25 @@ struct SmoothedPotential : FieldFaces {
       const double w = (vw ? p.volume[i] : 1.0) * P.K.W(r, p.h[j]);
       for (int d = 0; d < 3; ++d) aj[AUX_NUM + d] += w * ai[AUX_BD + d];
       aj[AUX_DEN] += w;
+    }
+    if constexpr (Derived::resistive)
+      if (P.cfg.vp_resistivity > 0) laplacian_pair(P, i, j, r, ui, uj);
+  }
+  // Brookshaw's (1985) Laplacian of A_z, lap A_i = 2 sum_j V_j (A_i - A_j) W'(r, h_i) / r: a
+  // compact one-pass form, exact for quadratics in the continuum, that cannot amplify the
+  // particle-scale noise a second application of Eq. 9 would.
+  template <class Passes>
+  static void laplacian_pair(Passes& P, int i, int j, double r, bool ui, bool uj) {
+    Particles& p = P.p;
+    const double dA = p.extra[i * p.n_extra + 2] - p.extra[j * p.n_extra + 2];
+    double w, dw, tmp;
+    if (r < p.h[i] && ui) {
+      P.K.eval(r, p.h[i], w, dw, tmp);
+      p.aux[i * p.n_aux + AUX_LAP] += 2 * p.volume[j] * dA * dw / r;
+    }
+    if (r < p.h[j] && uj) {
+      P.K.eval(r, p.h[j], w, dw, tmp);
+      p.aux[j * p.n_aux + AUX_LAP] -= 2 * p.volume[i] * dA * dw / r;
     }
   }
   template <int Dim, class Passes>
@@ -186,6 +208,26 @@ struct SmoothedPotential : FieldFaces {
     const double em = 0.5 * p.volume[i] * b2 / m;
     const double u = thermal_energy(a[AUX_EK] - em, 0.5 * v2 + em, p.entropy[i], w[W_RHO], cfg);
     w[W_P] = (cfg.gamma - 1.0) * w[W_RHO] * u;
+    if constexpr (Derived::resistive)
+      if (cfg.vp_resistivity > 0) {
+        const double cf = std::sqrt((cfg.gamma * w[W_P] + b2) / w[W_RHO]);
+        a[AUX_LAP] *= sheet_resistivity<Dim>(p, cfg, i, std::sqrt(b2), cf, a[AUX_LAP]);
+      }
+  }
+
+  // eta = alpha s c_f L / 2 (the artificial resistivity of Price 2008 and Tricco & Price 2013,
+  // MNRAS 436, 2810, with the particle's fast speed c_f of the state just smoothed as the
+  // signal speed), with a switch s that acts only on current sheets: L |lap A_z| / |B| is
+  // L |J| / |B|, about half a jump's relative size at a shock resolved over two particles, and
+  // large only where the field reverses over a particle, at a null or along a sheet. It ramps s
+  // from 0 at the threshold to 1 two above it (docs/vp.md, "The Orszag-Tang centre").
+  template <int Dim>
+  static double sheet_resistivity(const Particles& p, const PhysicsConfig& cfg, std::size_t i, double absB,
+                                  double cf, double lap) {
+    const double L = effective_size<Dim>(p.volume[i]);
+    const double x = L * std::fabs(lap) / std::max(absB, 1e-300);
+    const double s = std::clamp(0.5 * (x - cfg.vp_resistivity_threshold), 0.0, 1.0);
+    return 0.5 * cfg.vp_resistivity * s * cf * L;
   }
 
   // Powell's momentum and energy terms as for direct. B is rebuilt from the potentials every

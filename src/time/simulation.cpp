@@ -43,6 +43,8 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.vp_smoothing = prm.get_bool("MHD.vp_smoothing");
   c.vp_volume_weights = prm.get_string("MHD.vp_smoothing_weights") == "volume";
   c.vp_same_step_slopes = prm.get_bool("MHD.vp_same_step_slopes");
+  c.vp_resistivity = prm.get_double("MHD.vp_resistivity");
+  c.vp_resistivity_threshold = prm.get_double("MHD.vp_resistivity_threshold");
   return c;
 }
 
@@ -50,6 +52,8 @@ namespace {
 
 std::unique_ptr<Simulation> make_engine(const config::Params& prm, InitialConditions&& ic, const RunOptions& opts,
                                         const std::string& scheme) {
+  if (prm.get_double("MHD.vp_resistivity") > 0 && (scheme != "vp" || ic.box.dim != 2))
+    throw config::ParamError("MHD.vp_resistivity: allowed only with MHD.scheme=vp in 2D (0 turns it off)");
   switch (ic.box.dim) {
     case 1: return make_engine_1d(prm, std::move(ic), opts, scheme);
     case 2: return make_engine_2d(prm, std::move(ic), opts, scheme);
