@@ -31,8 +31,15 @@ struct SmoothedPotential : FieldFaces {
   }
   static constexpr int n_cons = C_MPSI + 1;  // no V B: B follows from the potentials
 
-  static constexpr tasks::Pass smooth_pass{100,           "vp_smooth",        "smooth_ghost", "x h volume B_d",
-                                           "aux(B sums)", "aux(B sums) prim", "prim(B P)"};
+  // (With MHD.vp_resistivity the pairs also read A_z and sum its Laplacian, which the ghost
+  // turns into the rate the next drifts apply.)
+  static constexpr tasks::Pass smooth_pass{100,
+                                           "vp_smooth",
+                                           "smooth_ghost",
+                                           "x h volume B_d [A_z]",
+                                           "aux(B sums [lap A_z])",
+                                           "aux(B sums [lap A_z]) prim",
+                                           "prim(B P) [aux(eta lap A_z)]"};
   // With MHD.vp_same_step_slopes the smoothed B and the pressure it gives are reconstructed with
   // their own Eq. 9 gradients, taken after the smoothing (the paper's Sec. 3.1, 3.3: each
   // variable with the gradient of the current state); otherwise with the gradient pass's, which
