@@ -130,9 +130,10 @@ struct SmoothedPotential : FieldFaces {
     if constexpr (Derived::resistive)
       if (P.cfg.vp_resistivity > 0) laplacian_pair(P, i, j, r, ui, uj);
   }
-  // Brookshaw's (1985) Laplacian of A_z, lap A_i = 2 sum_j V_j (A_i - A_j) W'(r, h_i) / r: a
-  // compact one-pass form, exact for quadratics in the continuum, that cannot amplify the
-  // particle-scale noise a second application of Eq. 9 would.
+  // Brookshaw's (1985, Proc. Astron. Soc. Aust. 6, 207) Laplacian of A_z,
+  // lap A_i = 2 sum_j V_j (A_i - A_j) W'(r, h_i) / r: exact for quadratics in the continuum and
+  // summed in this one pass, where two applications of Eq. 9 would need a second pass over a
+  // twice-wider stencil.
   template <class Passes>
   static void laplacian_pair(Passes& P, int i, int j, double r, bool ui, bool uj) {
     Particles& p = P.p;
@@ -222,9 +223,9 @@ struct SmoothedPotential : FieldFaces {
       }
   }
 
-  // eta = alpha s c_f L / 2 (the artificial resistivity of Price 2008 and Tricco & Price 2013,
-  // MNRAS 436, 2810, with the particle's fast speed c_f of the state just smoothed as the
-  // signal speed), with a switch s that acts only on current sheets: L |lap A_z| / |B| is
+  // eta = alpha s c_f L / 2 (the artificial resistivity of SPMHD, Price 2012, J. Comput. Phys.
+  // 231, 759, Sec. 6, and Tricco & Price 2013, MNRAS 436, 2810, with the particle's fast speed
+  // c_f of the state just smoothed as the signal speed), with a switch s that acts only on current sheets: L |lap A_z| / |B| is
   // L |J| / |B|, about half a jump's relative size at a shock resolved over two particles, and
   // large only where the field reverses over a particle, at a null or along a sheet. It ramps s
   // from 0 at the threshold to 1 two above it (docs/vp.md, "The Orszag-Tang centre").
