@@ -24,25 +24,17 @@ def spot(x, y, a, b):
     return 0.1 + 0.4 * np.exp(-(u / a) ** 2 - (v / b) ** 2)
 
 
-def particles(n, a, b, seed=3):
+def particles(n, a, b, seed=3, extra=0):
+    """The spot on a jittered n^2 lattice, with `extra` more particles inside one spacing of the
+    centre."""
     g = (np.arange(n) + 0.5) / n
     x, y = np.meshgrid(g, g, indexing="xy")
     rng = np.random.default_rng(seed)
     pos = np.stack([x.ravel(), y.ravel()], axis=1) + rng.uniform(-0.2, 0.2, (n * n, 2)) / n
-    snap = {"BoxSize": np.array([1.0, 1.0, 1.0]), "Coordinates": np.c_[pos, np.zeros(n * n)],
-            "Pressure": spot(pos[:, 0], pos[:, 1], a, b)}
-    return centre.particle_centre(snap)[0]
-
-
-def crowded(n, extra, seed=3):
-    """The round spot's particles with `extra` more inside one spacing of the centre."""
-    g = (np.arange(n) + 0.5) / n
-    x, y = np.meshgrid(g, g, indexing="xy")
-    rng = np.random.default_rng(seed)
-    pos = np.stack([x.ravel(), y.ravel()], axis=1) + rng.uniform(-0.2, 0.2, (n * n, 2)) / n
-    pos = np.vstack([pos, 0.5 + rng.uniform(-0.7, 0.7, (extra, 2)) / n])
+    if extra:
+        pos = np.vstack([pos, 0.5 + rng.uniform(-0.7, 0.7, (extra, 2)) / n])
     snap = {"BoxSize": np.array([1.0, 1.0, 1.0]), "Coordinates": np.c_[pos, np.zeros(len(pos))],
-            "Pressure": spot(pos[:, 0], pos[:, 1], 0.03, 0.03)}
+            "Pressure": spot(pos[:, 0], pos[:, 1], a, b)}
     return centre.particle_centre(snap)[0]
 
 
@@ -78,7 +70,7 @@ def main():
     # of the 4 pi a uniform distribution puts there.
     check("jittered lattice, particles 256^2: crowding", r["crowding"], 12 / (4 * math.pi), 16 / (4 * math.pi))
     check("lattice with 20 points added at the centre: crowding - jittered lattice's",
-          crowded(256, 20)["crowding"] - r["crowding"], 20 / (4 * math.pi) - 1e-12, 20 / (4 * math.pi) + 1e-12)
+          particles(256, 0.03, 0.03, extra=20)["crowding"] - r["crowding"], 20 / (4 * math.pi) - 1e-12, 20 / (4 * math.pi) + 1e-12)
     return 1 if failures else 0
 
 

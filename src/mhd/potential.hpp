@@ -114,39 +114,30 @@ struct SmoothedPotential : FieldFaces {
     if (pass.id == slope_pass.id) return slope_pair<Dim>(P, i, j, dx, r2, ui, uj);
     Particles& p = P.p;
     const double r = std::sqrt(r2);
-    double* ai = &p.aux[i * p.n_aux];
-    double* aj = &p.aux[j * p.n_aux];
-    const bool vw = P.cfg.vp_volume_weights;
-    if (r < p.h[i] && ui) {
-      const double w = (vw ? p.volume[j] : 1.0) * P.K.W(r, p.h[i]);
-      for (int d = 0; d < 3; ++d) ai[AUX_NUM + d] += w * aj[AUX_BD + d];
-      ai[AUX_DEN] += w;
-    }
-    if (r < p.h[j] && uj) {
-      const double w = (vw ? p.volume[i] : 1.0) * P.K.W(r, p.h[j]);
-      for (int d = 0; d < 3; ++d) aj[AUX_NUM + d] += w * ai[AUX_BD + d];
-      aj[AUX_DEN] += w;
-    }
-    if constexpr (Derived::resistive)
-      if (P.cfg.vp_resistivity > 0) laplacian_pair(P, i, j, r, ui, uj);
+    if (r < p.h[i] && ui) smooth_side(P, i, j, r);
+    if (r < p.h[j] && uj) smooth_side(P, j, i, r);
   }
-  // Brookshaw's (1985, Proc. Astron. Soc. Aust. 6, 207) Laplacian of A_z,
-  // lap A_i = 2 sum_j V_j (A_i - A_j) W'(r, h_i) / r: exact for quadratics in the continuum and
-  // summed in this one pass, where two applications of Eq. 9 would need a second pass over a
-  // twice-wider stencil.
+  // One side of a smoothing pair: k's sums from its neighbour o. With MHD.vp_resistivity the
+  // same kernel evaluation's W' also gives Brookshaw's (1985, Proc. Astron. Soc. Aust. 6, 207)
+  // Laplacian of A_z, lap A_k = 2 sum_o V_o (A_k - A_o) W'(r, h_k) / r: exact for quadratics in
+  // the continuum and summed in this one pass, where two applications of Eq. 9 would need a
+  // second pass over a twice-wider stencil.
   template <class Passes>
-  static void laplacian_pair(Passes& P, int i, int j, double r, bool ui, bool uj) {
+  static inline void smooth_side(Passes& P, int k, int o, double r) {
     Particles& p = P.p;
-    const double dA = p.extra[i * p.n_extra + 2] - p.extra[j * p.n_extra + 2];
-    double w, dw, tmp;
-    if (r < p.h[i] && ui) {
-      P.K.eval(r, p.h[i], w, dw, tmp);
-      p.aux[i * p.n_aux + AUX_LAP] += 2 * p.volume[j] * dA * dw / r;
-    }
-    if (r < p.h[j] && uj) {
-      P.K.eval(r, p.h[j], w, dw, tmp);
-      p.aux[j * p.n_aux + AUX_LAP] -= 2 * p.volume[i] * dA * dw / r;
-    }
+    double* ak = &p.aux[k * p.n_aux];
+    const double* ao = &p.aux[o * p.n_aux];
+    const bool lap = Derived::resistive && P.cfg.vp_resistivity > 0;
+    double W, dW = 0, dWdH;
+    if (lap)
+      P.K.eval(r, p.h[k], W, dW, dWdH);
+    else
+      W = P.K.W(r, p.h[k]);
+    const double w = (P.cfg.vp_volume_weights ? p.volume[o] : 1.0) * W;
+    for (int d = 0; d < 3; ++d) ak[AUX_NUM + d] += w * ao[AUX_BD + d];
+    ak[AUX_DEN] += w;
+    if constexpr (Derived::resistive)
+      if (lap) ak[AUX_LAP] += 2 * p.volume[o] * (p.extra[k * p.n_extra + 2] - p.extra[o * p.n_extra + 2]) * dW / r;
   }
   template <int Dim, class Passes>
   static void pass_ghost(Passes& P, const tasks::Pass& pass, int i) {
