@@ -30,8 +30,9 @@ double interp(const std::vector<double>& x, const std::vector<double>& y, double
   return y[k - 1] + t * (y[k] - y[k - 1]);
 }
 
-BrioWuErrors brio_wu_errors(const std::string& hydro, const std::string& scheme) {
-  auto sim = test::quiet_sim("brio_wu_1d", {"Hydro.scheme=" + hydro, "MHD.scheme=" + scheme});
+BrioWuErrors brio_wu_errors(const std::string& hydro, const std::string& scheme, bool global_step = true) {
+  auto sim = test::quiet_sim("brio_wu_1d", {"Hydro.scheme=" + hydro, "MHD.scheme=" + scheme,
+                                            std::string("TimeIntegration.global_step=") + (global_step ? "true" : "false")});
   while (sim->step()) {}
   REQUIRE(sim->time() == Approx(0.2).epsilon(1e-15));
   const auto& ref = brio_wu_reference();
@@ -74,6 +75,23 @@ TEST_CASE("Brio-Wu 1D with direct MHD against the FV reference", "[validation][m
   CHECK(mfv.l1_rho < 0.011);
   CHECK(mfv.l1_by < 0.018);
   CHECK(mfv.max_dbx < 0.125);
+}
+
+TEST_CASE("Brio-Wu 1D with individual time steps as accurate as with global steps", "[validation][mhd][timestep]") {
+  // The consistency issue's bounds for individual steps, and individual no worse than global to
+  // within 1 %: the spread of the global-step error over Courant factors 0.1-0.4 (docs/method.md).
+  // Without the exchange weight of docs/method.md, direct-MFV measured 0.0094 and direct-MFM 0.0113.
+  for (const char* scheme : {"direct", "cg"})
+    for (const char* hydro : {"mfm", "mfv"}) {
+      const BrioWuErrors g = brio_wu_errors(hydro, scheme, true), s = brio_wu_errors(hydro, scheme, false);
+      WARN("Brio-Wu 1D " << scheme << "-" << hydro << ": L1(rho) individual " << s.l1_rho << ", global " << g.l1_rho
+                         << "; L1(By) " << s.l1_by << ", " << g.l1_by);
+      CHECK(s.l1_rho < 1.01 * g.l1_rho);
+      if (std::string(scheme) == "direct") CHECK(s.l1_rho < (std::string(hydro) == "mfv" ? 0.0080 : 0.0105));
+    }
+  const BrioWuErrors g = brio_wu_errors("mfv", "vp", true), s = brio_wu_errors("mfv", "vp", false);
+  WARN("Brio-Wu 1D vp-mfv: L1(rho) individual " << s.l1_rho << ", global " << g.l1_rho);
+  CHECK(s.l1_rho < 1.01 * g.l1_rho);
 }
 
 TEST_CASE("Orszag-Tang 2D at 64x64 to t=0.5: conservation and point symmetry", "[regression][mhd][long]") {

@@ -1,14 +1,18 @@
 #!/usr/bin/python3
 """Benchmark (not a test): cost per particle update of every scheme on the same machine, in one
-run, with ratios to pure hydro, strong-scaling efficiency, and the GIZMO bar of the project brief
-(GIZMO -O3, one core, orszag_tang_2d 128^2 from t=0 to 0.2: 57.5 s with Powell+Dedner, 71.8 s
-with constrained gradients).
+run, with ratios to pure hydro, strong-scaling efficiency, and the GIZMO bar (GIZMO's public
+code, -O3, one core of this machine kind, orszag_tang_2d 128^2 from t=0 to 0.2: MFM with
+Powell+Dedner 59.6 s at 12.7 us per update, MFM with constrained gradients 82.0 s at 17.6 us;
+direct is compared with the first, cg and vp with the second; the target is a quarter of
+GIZMO's time and at most 3 us per update).
 
 usage: bench.py [--binary build/vpmhd] [--threads 1,2] [--quick] [--out bench.json]
 """
 import argparse, json, os, re, subprocess, sys, tempfile
 
-GIZMO_S = {"direct": 57.5, "cg": 71.8}
+GIZMO_S = {"direct": 59.6, "cg": 82.0, "vp": 82.0}
+GIZMO_US = {"direct": 12.7, "cg": 17.6, "vp": 17.6}
+GIZMO_NAME = {"direct": "MFM", "cg": "MFM+CG", "vp": "MFM+CG"}
 
 def run(binary, scene, sets, threads):
     with tempfile.TemporaryDirectory() as d:
@@ -58,12 +62,14 @@ def main():
     gizmo = []
     for scheme in ["direct", "cg", "vp"]:
         r = run(a.binary, "orszag_tang_2d", ["Scene.resolution=128", f"MHD.scheme={scheme}", "TimeIntegration.time_end=0.2"], 1)
-        r.update(scheme=scheme, gizmo_s=GIZMO_S.get(scheme, GIZMO_S["direct"]))
+        r.update(scheme=scheme, gizmo_s=GIZMO_S[scheme], gizmo_us=GIZMO_US[scheme])
         r["ratio_to_gizmo"] = r["wall_s"] / r["gizmo_s"]
+        r["update_ratio_to_gizmo"] = r["us_per_update"] / r["gizmo_us"]
         gizmo.append(r)
         print(f"orszag_tang_2d 128^2 to t=0.2, {scheme}, 1 thread: {r['wall_s']:.2f} s in {r['steps']} steps "
-              f"({r['us_per_update']:.2f} us/update) vs GIZMO {r['gizmo_s']} s ({GIZMO_S.get(scheme) and scheme or 'direct'}): "
-              f"ratio {r['ratio_to_gizmo']:.2f} (target <= 0.5; <= 3 us/update)", flush=True)
+              f"({r['us_per_update']:.2f} us/update) vs GIZMO {GIZMO_NAME[scheme]} {r['gizmo_s']} s "
+              f"({r['gizmo_us']} us/update): time ratio {r['ratio_to_gizmo']:.2f} (target <= 0.25), "
+              f"per-update ratio {r['update_ratio_to_gizmo']:.2f} (target: <= 3 us/update)", flush=True)
     print("\nratios within this run:")
     for t in threads:
         base = next(r for r in rows if r["threads"] == t and r["scene"] == "orszag_tang_2d" and r["scheme"] == "none"

@@ -67,6 +67,7 @@ struct Particles {
   std::vector<std::uint64_t> id;
   std::vector<int> bin;                        // time bin on the integer timeline
   std::vector<std::int64_t> ti_begin, ti_end;  // current step on the integer timeline
+  std::vector<double> dt_prev;                 // seconds the step before the current one lasted
   std::vector<std::int64_t> ti_drift;          // the tick its position refers to
   std::vector<int> min_ngb_bin;                // smallest bin among neighbours (time-step limiter)
   std::vector<std::uint8_t> flags;             // bit 0: ill-conditioned E; bit 1: h hit its cap;
@@ -112,6 +113,7 @@ struct Particles {
     f(bin, FieldInfo{"bin", 1, S | H, "TimeBin"});
     f(ti_begin, FieldInfo{"ti_begin", 1, S | H, ""});
     f(ti_end, FieldInfo{"ti_end", 1, S | H, ""});
+    f(dt_prev, FieldInfo{"dt_prev", 1, S | H, ""});
     f(ti_drift, FieldInfo{"ti_drift", 1, S | H, ""});
     f(min_ngb_bin, FieldInfo{"min_ngb_bin", 1, S, ""});
     f(flags, FieldInfo{"flags", 1, S | H, ""});

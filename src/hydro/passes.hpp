@@ -34,6 +34,7 @@ struct Passes {
   FaceCounters* counters = nullptr;
   std::int64_t ti_now = 0;  // the integer time this step ends at
   double tick = 0;          // seconds per tick of the current timeline segment
+  bool initial = false;     // the start-up evaluations (their windows are the first steps)
 
   static constexpr double Cnu = unit_ball_volume<Dim>();
 
@@ -297,10 +298,8 @@ struct Passes {
     if (!ok)
       throw std::runtime_error("Riemann solver failed at the face between particles " + std::to_string(p.id[i]) +
                                " and " + std::to_string(p.id[j]) + " even with first-order states");
-    // The exchange covers the time since this pair was last evaluated: the later of the two
-    // particles' step starts (a smaller-bin partner evaluates it every one of its steps). An
-    // inactive particle banks its share until its own kick, so mixed bins stay conservative.
-    const double dt_pair = static_cast<double>(ti_now - std::max(p.ti_begin[i], p.ti_begin[j])) * tick;
+    // An inactive particle banks its share until its own kick, so mixed bins stay conservative.
+    const double dt_pair = exchange_window(i, j);
     const int nc = p.n_cons;
     const double* Fj = ff.F;
     double Fseen[N_CONS_MAX];
@@ -335,6 +334,26 @@ struct Passes {
     p.min_ngb_bin[i] = std::min(p.min_ngb_bin[i], p.bin[j]);
     p.min_ngb_bin[j] = std::min(p.min_ngb_bin[j], p.bin[i]);
     S::template face_sources<Dim>(p, i, j, Aij, amag, ff);
+  }
+
+  // The weight of this evaluation's flux in the pair's exchange. The window W is the time since
+  // the pair was last evaluated: the later of the two step starts (a smaller-bin partner
+  // evaluates it every one of its steps). Half of each exchange waits for the next step's first
+  // kick, which gives the trapezoid rule only while W stays the same; where it changes from
+  // W_prev, the half applied last time covered W_prev/2 of a window that is W long, and
+  // F (3W - W_prev)/2 makes it up with this evaluation's flux, so the exchange stays second order
+  // in time (docs/method.md). W_prev is the pair's previous window: back to the later of the two
+  // particles' step boundaries before this window began. The weight is kept at W/2 or more, so
+  // that a particle woken early by a shock never takes the new flux back.
+  double exchange_window(int i, int j) const {
+    const std::int64_t start = std::max(p.ti_begin[i], p.ti_begin[j]);
+    const double w = static_cast<double>(ti_now - start) * tick;
+    if (initial || !(w > 0)) return w;
+    auto back = [&](int k) {
+      return p.ti_begin[k] == start ? p.dt_prev[k] : static_cast<double>(start - p.ti_begin[k]) * tick;
+    };
+    const double w_prev = std::min(back(i), back(j));
+    return std::max(w + 0.5 * (w - w_prev), 0.5 * w);
   }
 
   // ---------------------------------------------------------------- per-cell tasks

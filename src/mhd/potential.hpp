@@ -70,11 +70,13 @@ struct SmoothedPotential : FieldFaces {
     Derived::template load_potentials<Dim>(p, ic, i);
   }
 
-  // The predicted state keeps last step's smoothed B until smooth_ghost has the new one; the
-  // specific energy without its magnetic part is stashed so the pressure can then be redone.
+  // The predicted state's B, until smooth_ghost has the new one, is the last smoothed B advanced
+  // dt since (predicted_field); the specific energy without its magnetic part is stashed so the
+  // pressure can then be redone.
   template <int Dim>
-  static double predict_field(Particles& p, const PhysicsConfig&, std::size_t i, const double* up, double V,
-                              double* w) {
+  static double predict_field(Particles& p, const PhysicsConfig& cfg, std::size_t i, const double* up, double V,
+                              double dt, double* w) {
+    if (dt > 0) predicted_field<Dim>(p, cfg, i, dt, &w[W_BX]);
     double b2 = 0, v2 = 0;
     for (int d = 0; d < 3; ++d) {
       b2 += w[W_BX + d] * w[W_BX + d];
@@ -83,6 +85,28 @@ struct SmoothedPotential : FieldFaces {
     w[W_PSI] = up[C_MPSI] / up[C_MASS];
     p.aux[i * p.n_aux + AUX_EK] = (up[C_ENERGY] - 0.5 * up[C_MASS] * v2) / up[C_MASS];
     return 0.5 * V * b2;
+  }
+
+  // B between evaluations: B is rebuilt from the potentials only when the particle is active, so
+  // an inactive one would otherwise keep its last B while its energy follows the rate of its last
+  // evaluation, and its pressure would take up the field's change. The field moves as the ideal
+  // induction equation for a fluid element, dB/dt = (B.grad) v - B (div v), with the velocity
+  // gradient of the last evaluation, from the last smoothed B (the smoothing sums stay in aux
+  // until the particle's next gradient ghost): the extrapolation direct makes of V B with its rate.
+  template <int Dim>
+  static void predicted_field(const Particles& p, const PhysicsConfig& cfg, std::size_t i, double dt, double* B) {
+    const double* a = &p.aux[i * p.n_aux];
+    for (int d = 0; d < 3; ++d) B[d] = cfg.vp_smoothing && a[AUX_DEN] > 0 ? a[AUX_NUM + d] / a[AUX_DEN] : a[AUX_BD + d];
+    const double* gv = &p.grad[(i * p.n_grad + W_VX) * 3];  // d v_k / d x_d at gv[3 k + d]
+    double div = 0;
+    for (int d = 0; d < Dim; ++d) div += gv[3 * d + d];
+    double dB[3];
+    for (int k = 0; k < 3; ++k) {
+      double s = 0;
+      for (int d = 0; d < Dim; ++d) s += B[d] * gv[3 * k + d];
+      dB[k] = s - B[k] * div;
+    }
+    for (int k = 0; k < 3; ++k) B[k] += dt * dB[k];
   }
 
   template <int Dim>

@@ -42,7 +42,7 @@ concept MhdScheme = requires(Particles& p, const Particles& cp, const PhysicsCon
   S::template reset_field<Dim>(p, B, i);
   S::template drift<Dim>(p, cfg, i, x);
   S::template gradient_ghost<Dim>(p, cfg, i);
-  { S::template predict_field<Dim>(p, cfg, i, q, x, w) } -> std::same_as<double>;
+  { S::template predict_field<Dim>(p, cfg, i, q, x, x, w) } -> std::same_as<double>;
   S::template end_flux<Dim>(p, cfg, i, x, w);
   // faces
   S::face_field(q, q, q, q, fs);

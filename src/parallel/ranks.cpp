@@ -220,6 +220,7 @@ void halo_bins(Particles& p, const Cells& cs, const Domain& dom, std::vector<cha
         put(out[q], p.min_ngb_bin[i]);
         put(out[q], p.ti_begin[i]);
         put(out[q], p.ti_end[i]);
+        put(out[q], p.dt_prev[i]);
         put(out[q], p.ti_drift[i]);
         put(out[q], p.flags[i]);
         if (src) put(out[q], (*src)[i]);
@@ -233,6 +234,7 @@ void halo_bins(Particles& p, const Cells& cs, const Domain& dom, std::vector<cha
         p.min_ngb_bin[i] = take<int>(at);
         p.ti_begin[i] = take<std::int64_t>(at);
         p.ti_end[i] = take<std::int64_t>(at);
+        p.dt_prev[i] = take<double>(at);
         p.ti_drift[i] = take<std::int64_t>(at);
         p.flags[i] = take<std::uint8_t>(at);
         if (src) (*src)[i] = take<char>(at);

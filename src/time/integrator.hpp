@@ -57,7 +57,8 @@ struct Integrator {
     for (int k = 0; k < nc; ++k) up[k] = (u[k] - sync * du[k]) + dt * R[k];
   }
 
-  void set_primitives(std::size_t i, const double* up, double V) {
+  // dt: the time since the particle's last evaluation (0 at start-up).
+  void set_primitives(std::size_t i, const double* up, double V, double dt) {
     double* w = &p.prim[i * p.n_prim];
     const double m = up[C_MASS];
     w[W_RHO] = m / V;
@@ -66,7 +67,7 @@ struct Integrator {
       w[W_VX + d] = up[C_MOMX + d] / m;
       v2 += w[W_VX + d] * w[W_VX + d];
     }
-    const double emag = S::template predict_field<Dim>(p, cfg, i, up, V, w);
+    const double emag = S::template predict_field<Dim>(p, cfg, i, up, V, dt, w);
     const double eint =
         thermal_energy((up[C_ENERGY] - 0.5 * m * v2 - emag) / m, 0.5 * v2 + emag / m, p.entropy[i], w[W_RHO], cfg);
     w[W_P] = (cfg.gamma - 1.0) * w[W_RHO] * eint;

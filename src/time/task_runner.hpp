@@ -103,7 +103,7 @@ struct TaskRunner {
         p.domega_dh[i] = 0;
       } else {
         I.predicted(i, P.ti_now, P.tick, up, initial);
-        I.set_primitives(i, up, p.volume[i]);
+        I.set_primitives(i, up, p.volume[i], initial ? 0.0 : P.dt_own(i));
       }
     }
     refresh_cell_bounds(cs, c, p, Dim);
@@ -119,7 +119,7 @@ struct TaskRunner {
       const double V = 1.0 / p.omega[i];
       p.volume[i] = V;
       I.predicted(i, P.ti_now, P.tick, up, initial);
-      I.set_primitives(i, up, V);
+      I.set_primitives(i, up, V, initial ? 0.0 : P.dt_own(i));
       std::fill(&p.T[i * 9], &p.T[i * 9] + 9, 0.0);
       std::fill(&p.grad[i * ng * 3], &p.grad[i * ng * 3] + ng * 3, 0.0);
       p.rmax[i] = 0;

@@ -190,7 +190,8 @@ struct Direct : FieldFaces {
 
   // Predicted B = (V B)/V and psi = (m psi)/m; returns the magnetic energy V B^2/2.
   template <int Dim>
-  static double predict_field(Particles&, const PhysicsConfig&, std::size_t, const double* up, double V, double* w) {
+  static double predict_field(Particles&, const PhysicsConfig&, std::size_t, const double* up, double V, double,
+                              double* w) {
     double b2 = 0;
     for (int d = 0; d < 3; ++d) {
       w[W_BX + d] = up[C_VBX + d] / V;

@@ -41,7 +41,7 @@ struct None : NoPasses {
   template <int Dim>
   static void gradient_ghost(Particles&, const PhysicsConfig&, std::size_t) {}
   template <int Dim>
-  static double predict_field(Particles&, const PhysicsConfig&, std::size_t, const double*, double, double*) {
+  static double predict_field(Particles&, const PhysicsConfig&, std::size_t, const double*, double, double, double*) {
     return 0.0;
   }
   template <int Dim>
