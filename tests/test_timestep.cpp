@@ -113,7 +113,7 @@ namespace {
 
 // A circularly polarised Alfven wave (exact for any amplitude) along a periodic line sampled
 // at uniform density with a spacing that varies smoothly by a factor 3, x = s + eps sin(2 pi s)
-// / (2 pi) over a uniform s, so that the particles spread over 2-3 bins; after one crossing
+// / (2 pi) over a uniform s, so that the particles spread over 3 bins; after one crossing
 // (t = 1, v_A = 1) the exact solution is the initial one. Returns the mean |B_y - B_y,exact|.
 double alfven_error(int n, const char* hydro, bool global_step) {
   const double a = 0.1, k = 2 * M_PI, P = 1.0, gamma = 5.0 / 3.0, eps = 0.5;
@@ -159,7 +159,7 @@ double alfven_error(int n, const char* hydro, bool global_step) {
   std::filesystem::remove(path);
   while (sim->step())
     for (int b : sim->particles().bin) bins.insert(b);
-  if (!global_step) CHECK(bins.size() >= 2);
+  if (!global_step) CHECK(bins.size() >= 3);
   const auto ds = sim->export_datasets();
   const auto& Xo = test::field(ds, "Coordinates");
   const auto& Bo = test::field(ds, "MagneticField");
