@@ -327,8 +327,9 @@ struct Passes {
       for (int k = 0; k < nc; ++k) p.rate[i * nc + k] -= ff.F[k] * amag;
     if (aj)
       for (int k = 0; k < nc; ++k) p.rate[j * nc + k] += Fj[k] * amag;
-    // Inactive particles keep the largest signal speed seen since their step began: a shock
-    // arriving wakes them (Saitoh & Makino 2009).
+    // Inactive particles keep the largest signal speed seen since their step began, so that a
+    // shock arriving meanwhile sets their next step; waking them before their step ends is the
+    // limiter's, from the neighbours' bins (src/time/bins.hpp; Saitoh & Makino 2009).
     p.vsig[i] = std::max(p.vsig[i], ff.vsig);
     p.vsig[j] = std::max(p.vsig[j], ff.vsig);
     p.min_ngb_bin[i] = std::min(p.min_ngb_bin[i], p.bin[j]);
