@@ -79,7 +79,8 @@ TEST_CASE("Brio-Wu 1D with direct MHD against the FV reference", "[validation][m
 
 TEST_CASE("Brio-Wu 1D with individual time steps as accurate as with global steps", "[validation][mhd][timestep]") {
   // The consistency issue's bounds for individual steps, and individual no worse than global to
-  // within 1 %: the spread of the global-step error over Courant factors 0.1-0.4 (docs/method.md).
+  // within 1 %, a quarter of the +-2.5 % by which the individual-step error of direct-MFV moves
+  // with the Courant factor alone (0.0075-0.0079 over 0.1-0.4, docs/method.md).
   // Without the exchange weight of docs/method.md, direct-MFV measured 0.0094 and direct-MFM 0.0113.
   for (const char* scheme : {"direct", "cg"})
     for (const char* hydro : {"mfm", "mfv"}) {
