@@ -34,7 +34,7 @@ struct Passes {
   FaceCounters* counters = nullptr;
   std::int64_t ti_now = 0;  // the integer time this step ends at
   double tick = 0;          // seconds per tick of the current timeline segment
-  bool initial = false;     // the start-up evaluations (their windows are the first steps)
+  bool initial = false;     // the start-up evaluations: exchanges recorded, not applied
 
   static constexpr double Cnu = unit_ball_volume<Dim>();
 

@@ -87,6 +87,11 @@ struct SmoothedPotential : FieldFaces {
     return 0.5 * V * b2;
   }
 
+  // The smoothed B of Eq. 19-20 from a particle's completed sums (B_d without the smoothing).
+  static void smoothed_field(const double* a, const PhysicsConfig& cfg, double* B) {
+    for (int d = 0; d < 3; ++d) B[d] = cfg.vp_smoothing && a[AUX_DEN] > 0 ? a[AUX_NUM + d] / a[AUX_DEN] : a[AUX_BD + d];
+  }
+
   // B between evaluations: B is rebuilt from the potentials only when the particle is active, so
   // an inactive one would otherwise keep its last B while its energy follows the rate of its last
   // evaluation, and its pressure would take up the field's change. The field moves as the ideal
@@ -95,8 +100,7 @@ struct SmoothedPotential : FieldFaces {
   // until the particle's next gradient ghost): the extrapolation direct makes of V B with its rate.
   template <int Dim>
   static void predicted_field(const Particles& p, const PhysicsConfig& cfg, std::size_t i, double dt, double* B) {
-    const double* a = &p.aux[i * p.n_aux];
-    for (int d = 0; d < 3; ++d) B[d] = cfg.vp_smoothing && a[AUX_DEN] > 0 ? a[AUX_NUM + d] / a[AUX_DEN] : a[AUX_BD + d];
+    smoothed_field(&p.aux[i * p.n_aux], cfg, B);
     const double* gv = &p.grad[(i * p.n_grad + W_VX) * 3];  // d v_k / d x_d at gv[3 k + d]
     double div = 0;
     for (int d = 0; d < Dim; ++d) div += gv[3 * d + d];
@@ -220,12 +224,9 @@ struct SmoothedPotential : FieldFaces {
   static void finish_smoothing(Particles& p, const PhysicsConfig& cfg, std::size_t i) {
     double* a = &p.aux[i * p.n_aux];
     double* w = &p.prim[i * p.n_prim];
+    smoothed_field(a, cfg, &w[W_BX]);
     double b2 = 0;
-    for (int d = 0; d < 3; ++d) {
-      const double b = cfg.vp_smoothing && a[AUX_DEN] > 0 ? a[AUX_NUM + d] / a[AUX_DEN] : a[AUX_BD + d];
-      w[W_BX + d] = b;
-      b2 += b * b;
-    }
+    for (int d = 0; d < 3; ++d) b2 += w[W_BX + d] * w[W_BX + d];
     const double m = w[W_RHO] * p.volume[i];
     const double v2 = w[W_VX] * w[W_VX] + w[W_VY] * w[W_VY] + w[W_VZ] * w[W_VZ];
     const double em = 0.5 * p.volume[i] * b2 / m;

@@ -110,7 +110,6 @@ class Engine final : public Simulation {
     for (std::size_t i = 0; i < p.n; ++i) {
       p.ti_begin[i] = 0;
       p.ti_end[i] = std::int64_t{1} << p.bin[i];
-      p.dt_prev[i] = static_cast<double>(p.ti_end[i]) * st_.timeline.tick_size();  // the start-up window
     }
     eos_ = end_of_step();
     st_.initialised = true;
@@ -146,8 +145,6 @@ class Engine final : public Simulation {
     const bool record = std::find(dump_steps_.begin(), dump_steps_.end(), st_.steps + 1) != dump_steps_.end();
     tasks::TaskGraph* graph = partial ? partial.get() : graph_.get();
     run_graph(ti_now, graph, record, false);
-    for (std::size_t i = 0; i < p.n; ++i)
-      if (p.active(i)) p.dt_prev[i] = static_cast<double>(ti_now - p.ti_begin[i]) * st_.timeline.tick_size();
     failpoint::reach("step");
     bool output_time = false;
     {
@@ -436,7 +433,7 @@ class Engine final : public Simulation {
     if (hcap_ <= 0) hcap_ = min_cell_width();
     Passes<Dim, S> P{st_.p, cells_, K_, cfg_, hcap_, &st_.h_capped, &st_.faces, ti_now, st_.timeline.tick_size()};
     P.initial = initial;
-    TaskRunner<Dim, S> runner{st_.p, cells_, cfg_, dt_max_, initial};
+    TaskRunner<Dim, S> runner{st_.p, cells_, cfg_, dt_max_};
     records_.clear();
     std::unique_ptr<parallel::StepExchange> ex;
     if (ranks_.on())

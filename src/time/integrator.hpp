@@ -43,17 +43,16 @@ struct Integrator {
     p.ti_drift[i] = to;
   }
 
-  // The predicted state of Eq. 26 at tick ti: the state at the start of the particle's step
+  // The predicted state of Eq. 26, dt after the start of the particle's step: the state then
   // advanced with the rate of its last evaluation. Exchanges banked since (from faster
   // neighbours) are left to the kick: they cover faces the rate already extrapolates. At
-  // start-up (`initial`) the state is the initial one.
-  void predicted(std::size_t i, std::int64_t ti, double tick, double* up, bool initial) const {
+  // start-up (dt = 0) the state is the initial one.
+  void predicted(std::size_t i, double dt, double* up) const {
     const int nc = p.n_cons;
     const double* u = &p.cons[i * nc];
     const double* du = &p.dcons[i * nc];
     const double* R = &p.rate[i * nc];
     const double sync = (p.flags[i] & 8) ? 0.0 : 0.5;  // the first half kick is in u once drifted
-    const double dt = initial ? 0.0 : static_cast<double>(ti - p.ti_begin[i]) * tick;
     for (int k = 0; k < nc; ++k) up[k] = (u[k] - sync * du[k]) + dt * R[k];
   }
 

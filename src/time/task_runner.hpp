@@ -19,7 +19,6 @@ struct TaskRunner {
   Cells& cs;
   const PhysicsConfig& cfg;
   double dt_max;
-  bool initial;  // the start-up evaluations: exchanges are recorded, not applied
 
   void execute(Passes<Dim, S>& P, const tasks::Task& t) {
     using tasks::Shape;
@@ -37,7 +36,12 @@ struct TaskRunner {
         break;
       case Shape::kick: {
         Integrator<Dim, S> I{p, cfg};
-        P.for_particles(t.ci, [&](int i) { I.kick(i, initial); });
+        // The step's length, for the next exchange weights (Passes::exchange_window); at start-up
+        // the window of the start-up exchanges.
+        P.for_particles(t.ci, [&](int i) {
+          I.kick(i, P.initial);
+          p.dt_prev[i] = P.dt_own(i);
+        });
         break;
       }
       case Shape::timestep: timestep(P, t.ci); break;
@@ -102,8 +106,9 @@ struct TaskRunner {
         p.omega[i] = 0;
         p.domega_dh[i] = 0;
       } else {
-        I.predicted(i, P.ti_now, P.tick, up, initial);
-        I.set_primitives(i, up, p.volume[i], initial ? 0.0 : P.dt_own(i));
+        const double dt = P.initial ? 0.0 : P.dt_own(i);
+        I.predicted(i, dt, up);
+        I.set_primitives(i, up, p.volume[i], dt);
       }
     }
     refresh_cell_bounds(cs, c, p, Dim);
@@ -118,8 +123,9 @@ struct TaskRunner {
       P.converge_h(i);
       const double V = 1.0 / p.omega[i];
       p.volume[i] = V;
-      I.predicted(i, P.ti_now, P.tick, up, initial);
-      I.set_primitives(i, up, V, initial ? 0.0 : P.dt_own(i));
+      const double dt = P.initial ? 0.0 : P.dt_own(i);
+      I.predicted(i, dt, up);
+      I.set_primitives(i, up, V, dt);
       std::fill(&p.T[i * 9], &p.T[i * 9] + 9, 0.0);
       std::fill(&p.grad[i * ng * 3], &p.grad[i * ng * 3] + ng * 3, 0.0);
       p.rmax[i] = 0;
