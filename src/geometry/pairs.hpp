@@ -50,12 +50,45 @@ struct PairDriver {
     fn(i, j, dx, r2, ui, uj);
   }
 
+  // Squared distance from particle k, moved by `shift`, to cell C's bounding box.
+  template <int Dim>
+  double to_box2(int k, double sign, const double* shift, const Cell& C) const {
+    double d2 = 0;
+    for (int d = 0; d < Dim; ++d) {
+      const double x = p.x[d][k] + sign * shift[d];
+      const double gap = std::max(C.lo[d] - x, x - C.hi[d]);
+      if (gap > 0) d2 += gap * gap;
+    }
+    return d2;
+  }
+
+  // Two leaves of up to Runtime.cell_split_size particles each: most of their |A| x |B|
+  // candidates are out of reach, since an interacting i lies within reach * max(h_i, hmax_B) of
+  // B's box (and j of A's). The rows and columns that cannot interact are dropped first; the
+  // pairs left are visited in the order of the full double loop, so every sum is unchanged.
   template <int Dim, class Mask, class Fn>
   void leaf_pair(int a, int b, const Image& img, const Mask& upd, Fn& fn) const {
     const Cell& A = cs.cells[a];
     const Cell& B = cs.cells[b];
-    for (int i = A.first; i < A.first + A.count; ++i)
-      for (int j = B.first; j < B.first + B.count; ++j) visit<Dim>(i, j, img.dx.data(), upd, fn);
+    const double* sh = img.dx.data();
+    constexpr int kMax = 64;
+    if (B.count > kMax) {  // a leaf that could not be split further: the plain loop
+      for (int i = A.first; i < A.first + A.count; ++i)
+        for (int j = B.first; j < B.first + B.count; ++j) visit<Dim>(i, j, sh, upd, fn);
+      return;
+    }
+    int cols[kMax];
+    int nc = 0;
+    for (int j = B.first; j < B.first + B.count; ++j) {
+      const double R = reach * std::max(p.h[j], A.hmax);
+      if (to_box2<Dim>(j, 1.0, sh, A) < R * R) cols[nc++] = j;
+    }
+    if (nc == 0) return;
+    for (int i = A.first; i < A.first + A.count; ++i) {
+      const double R = reach * std::max(p.h[i], B.hmax);
+      if (to_box2<Dim>(i, -1.0, sh, B) >= R * R) continue;
+      for (int k = 0; k < nc; ++k) visit<Dim>(i, cols[k], sh, upd, fn);
+    }
   }
 
   // Self terms come first in each row, so that every sum is taken in the same order as a

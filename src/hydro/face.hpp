@@ -31,7 +31,7 @@ struct FaceFlux {
 
 // GIZMO's pairwise limiter: keep the face value between the two particle values, allowing a
 // bounded overshoot, and never let a positive quantity change sign.
-inline double pairwise_limit(double q_rec, double qi, double qj, bool positive) {
+[[gnu::always_inline]] inline double pairwise_limit(double q_rec, double qi, double qj, bool positive) {
   if (qi == qj) return qi;
   constexpr double psi1 = 0.5, psi2 = 0.25;
   const double dq = std::fabs(qi - qj);
@@ -102,10 +102,9 @@ inline void face_area(const Particles& p, const Kernel<Dim>& K, int i, int j, co
 }
 
 // Reconstructed primitives q + g s of a particle at displacement s (from it to the face).
-template <int Dim>
-inline void reconstruct(const Particles& p, const double* q, const double* g, const double* s, double* w) {
-  const int np = p.n_prim;
-  for (int f = 0; f < np; ++f) {
+template <int Dim, int NPrim>
+inline void reconstruct(const double* q, const double* g, const double* s, double* w) {
+  for (int f = 0; f < NPrim; ++f) {
     double v = q[f];
     for (int d = 0; d < Dim; ++d) v += g[3 * f + d] * s[d];
     w[f] = v;
@@ -116,11 +115,12 @@ template <int Dim, class S>
 inline bool face_flux(const Particles& p, const PhysicsConfig& cfg, int i, int j, const double* dx, double r,
                       const double* A, double amag, const double* qj, const double* gj, FaceFlux& out,
                       FaceCounters* counters) {
-  const int np = p.n_prim;
+  // The scheme's field count, known here at compile time (the particles' stride is the same).
+  constexpr int np = S::n_prim;
   double n[3] = {0, 0, 0}, t1[3], t2[3];
   for (int d = 0; d < Dim; ++d) n[d] = A[d] / amag;
   face_basis<Dim>(n, t1, t2);
-  const double* qi = &p.prim[i * np];
+  const double* qi = &p.prim[i * p.n_prim];
   double wL[N_PRIM_MAX], wR[N_PRIM_MAX];
   {
     double si[3] = {0, 0, 0}, sj[3] = {0, 0, 0};
@@ -128,8 +128,8 @@ inline bool face_flux(const Particles& p, const PhysicsConfig& cfg, int i, int j
       si[d] = 0.5 * dx[d];
       sj[d] = -0.5 * dx[d];
     }
-    reconstruct<Dim>(p, qi, &p.grad[i * p.n_grad * 3], si, wL);
-    reconstruct<Dim>(p, qj, gj, sj, wR);
+    reconstruct<Dim, np>(qi, &p.grad[i * p.n_grad * 3], si, wL);
+    reconstruct<Dim, np>(qj, gj, sj, wR);
   }
   if (cfg.pairwise_limiter) {
     for (int f = 0; f < np; ++f) {

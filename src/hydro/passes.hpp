@@ -300,7 +300,7 @@ struct Passes {
                                " and " + std::to_string(p.id[j]) + " even with first-order states");
     // An inactive particle banks its share until its own kick, so mixed bins stay conservative.
     const double dt_pair = exchange_window(i, j);
-    const int nc = p.n_cons;
+    constexpr int nc = S::n_cons;  // = p.n_cons
     const double* Fj = ff.F;
     double Fseen[N_CONS_MAX];
     if constexpr (Seen) {

@@ -172,13 +172,21 @@ inline Fan hlld_fan(const FaceState& L, const FaceState& R, const Cons& uL, cons
 
 inline RiemannFlux hlld(const FaceState& L, const FaceState& R, double gamma, FaceMotion m) {
   using detail::Cons, detail::Fan;
-  RiemannFlux out{};
+  RiemannFlux out;  // every field is written by the fan, the fallback or fail()
   if (!detail::finite_positive(L) || !detail::finite_positive(R)) {
     detail::fail(out);
     return out;
   }
   const Cons uL = detail::conserved(L, gamma), uR = detail::conserved(R, gamma);
-  const Cons fL = detail::physical(L, uL), fR = detail::physical(R, uR);
+  // The Lagrangian fan reads only p_T*, S_M and the ** tangential states: F(U_L), F(U_R) are
+  // needed there only by the HLL fallback.
+  Cons fL, fR;
+  const bool euler = m == FaceMotion::Eulerian;
+  auto physical_fluxes = [&] {
+    fL = detail::physical(L, uL);
+    fR = detail::physical(R, uR);
+  };
+  if (euler) physical_fluxes();
   const double cfL = fast_speed(L.rho, L.P, gamma, L.B);
   const double cfR = fast_speed(R.rho, R.P, gamma, R.B);
   double sL = std::min(L.v[0] - cfL, R.v[0] - cfR);
@@ -190,7 +198,10 @@ inline RiemannFlux hlld(const FaceState& L, const FaceState& R, double gamma, Fa
     sR = std::max(L.v[0], R.v[0]) + cf;
     fan = detail::hlld_fan(L, R, uL, uR, fL, fR, gamma, m, sL, sR, out);
   }
-  if (fan != Fan::ok) return detail::hll(uL, uR, fL, fR, sL, sR, m);
+  if (fan != Fan::ok) {
+    if (!euler) physical_fluxes();
+    return detail::hll(uL, uR, fL, fR, sL, sR, m);
+  }
   return out;
 }
 
