@@ -85,9 +85,9 @@ inline void shear_wrap(const ShearingBox& sb, Particles& p, std::size_t i) {
 // +1 for j seen from i, -1 for i seen from j.
 struct SeenNeighbour {
   static constexpr int max_extra = 4;
-  double q[N_PRIM_MAX];
-  double e[max_extra];
-  double g[(N_PRIM_MAX + max_extra) * 3];
+  double q[N_PRIM_MAX] = {};
+  double e[max_extra] = {};
+  double g[(N_PRIM_MAX + max_extra) * 3] = {};
 
   SeenNeighbour(const Particles& p, int k, const Image& img, double dir) {
     const int np = p.n_prim, ne = p.n_extra, ng = p.n_grad;

@@ -37,6 +37,11 @@ struct Passes {
   bool initial = false;     // the start-up evaluations: exchanges recorded, not applied
 
   static constexpr double Cnu = unit_ball_volume<Dim>();
+  // The scheme's field counts, as the pair loops index them (the particles' strides are these:
+  // src/time/startup.hpp sets them from the same scheme).
+  static constexpr int kPrim = S::n_prim;
+  static constexpr int kExtra = S::template n_extra<Dim>();
+  static constexpr int kGrad = kPrim + kExtra;
 
   PairDriver pairs() const { return PairDriver{p, cs, 1.0}; }
 
@@ -196,7 +201,7 @@ struct Passes {
     const double r = std::sqrt(r2);
     // Extrema and reach over every particle sharing a face, for the slope limiter.
     // (Only the primitives are limited, so only theirs are tracked.)
-    const int np = p.n_prim;
+    constexpr int np = kPrim;
     if (ai) {
       p.rmax[i] = std::max(p.rmax[i], r);
       for (int f = 0; f < np; ++f) {
@@ -226,11 +231,16 @@ struct Passes {
     double* E = &p.T[i * 9];
     for (int r = 0; r < Dim; ++r)
       for (int s = 0; s < Dim; ++s) E[3 * r + s] += dx[r] * dx[s] * psi;
-    const int ng = p.n_grad, np = p.n_prim;
-    double* g = &p.grad[i * ng * 3];
-    for (int f = 0; f < ng; ++f) {
-      const double dq = ((f < np ? qj[f] : ej[f - np]) - gval(i, f)) * psi * sign;
+    double* g = &p.grad[i * kGrad * 3];
+    const double* qi = &p.prim[i * kPrim];
+    const double* ei = p.extra.data() + i * kExtra;
+    for (int f = 0; f < kPrim; ++f) {
+      const double dq = (qj[f] - qi[f]) * psi * sign;
       for (int d = 0; d < Dim; ++d) g[3 * f + d] += dq * dx[d];
+    }
+    for (int f = 0; f < kExtra; ++f) {
+      const double dq = (ej[f] - ei[f]) * psi * sign;
+      for (int d = 0; d < Dim; ++d) g[3 * (kPrim + f) + d] += dq * dx[d];
     }
   }
 
