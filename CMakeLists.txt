@@ -159,3 +159,7 @@ if(VPMHD_BUILD_TESTS)
   set_tests_properties("kill -9 at every harmful place and at random moments, restart, bitwise the uninterrupted run"
     PROPERTIES LABELS "integration;restart;long" TIMEOUT 600)
 endif()
+
+# The core's arithmetic rate and memory bandwidth with this build's flags, for the roofline of
+# docs/performance.md (examples/bench/roofline.py).
+add_executable(vpmhd_machine examples/bench/machine.cpp)

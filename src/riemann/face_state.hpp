@@ -156,9 +156,10 @@ inline RiemannFlux hll(const Cons& uL, const Cons& uR, const Cons& fL, const Con
 
 // Fast magnetosonic speed along the normal (index 0): the + root of the paper's Eq. 17.
 inline double fast_speed(double rho, double P, double gamma, const double B[3]) {
-  const double a2 = gamma * P / rho;
-  const double b2 = (B[0] * B[0] + B[1] * B[1] + B[2] * B[2]) / rho;
-  const double bn2 = B[0] * B[0] / rho;
+  const double irho = 1.0 / rho;
+  const double a2 = gamma * P * irho;
+  const double b2 = (B[0] * B[0] + B[1] * B[1] + B[2] * B[2]) * irho;
+  const double bn2 = B[0] * B[0] * irho;
   const double s = a2 + b2;
   // Written as the sum of squares so that it stays >= 0 under rounding when a ~ b_n.
   const double d = std::sqrt(std::max(0.0, (a2 - b2) * (a2 - b2) + 4.0 * a2 * (b2 - bn2)));

@@ -36,23 +36,32 @@ inline Fan hlld_fan(const FaceState& L, const FaceState& R, const Cons& uL, cons
   // that the mirrored problem (x -> -x, L <-> R) gives bit-identical magnitudes.
   const double dL = L.rho * (sL - L.v[0]);
   const double dR = R.rho * (sR - R.v[0]);
+  // Divisions are the solve's bottleneck (docs/performance.md, "Roofline"): each divisor is
+  // inverted once and the star states' own velocities are kept rather than divided back out.
   const double den = dR - dL;
-  const double sM = ((dR * R.v[0] - dL * L.v[0]) + (ptL - ptR)) / den;               // eq. 38
-  const double ptS = ((dR * ptL - dL * ptR) + (dL * dR) * (R.v[0] - L.v[0])) / den;  // eq. 41
+  const double iden = 1.0 / den;
+  const double sM = ((dR * R.v[0] - dL * L.v[0]) + (ptL - ptR)) * iden;               // eq. 38
+  const double ptS = ((dR * ptL - dL * ptR) + (dL * dR) * (R.v[0] - L.v[0])) * iden;  // eq. 41
 
   // Outer star states U*_L, U*_R (eqs. 43-48).
   Cons aL, aR;
-  auto star = [&](const FaceState& s, const Cons& u, double S, double d, double pt, Cons& a) {
+  // v_t* and v*.B* of each star state, for the inner states and the admissibility test.
+  struct StarV {
+    double vt[2], vb;
+  } wL, wR;
+  auto star = [&](const FaceState& s, const Cons& u, double S, double d, double pt, Cons& a, StarV& w) {
     const double e = S - sM;
-    const double rhoS = d / e;  // eq. 43
+    const double ie = 1.0 / e;
+    const double rhoS = d * ie;  // eq. 43
     // rho (S-u)(S-S_M) - Bn^2 vanishes where S* -> S (Bn != 0, B_t -> 0, c_f -> c_A): then the
     // tangential components pass the fast wave unchanged, the limit M&K describe below eq. 47.
     const double q = d * e - bn2;
     const double scale = d * (S - s.v[0]) + bn2;
     double vt[2], bt[2];
     if (std::fabs(q) > 1e-10 * scale) {
-      const double cv = bn * (sM - s.v[0]) / q;        // eq. 44
-      const double cb = (d * (S - s.v[0]) - bn2) / q;  // eq. 45
+      const double iq = 1.0 / q;
+      const double cv = bn * (sM - s.v[0]) * iq;        // eq. 44
+      const double cb = (d * (S - s.v[0]) - bn2) * iq;  // eq. 45
       for (int k = 0; k < 2; ++k) {
         vt[k] = s.v[k + 1] - s.B[k + 1] * cv;
         bt[k] = s.B[k + 1] * cb;
@@ -69,13 +78,16 @@ inline Fan hlld_fan(const FaceState& L, const FaceState& R, const Cons& uL, cons
     a.q[MX] = rhoS * sM;
     a.q[MX + 1] = rhoS * vt[0];
     a.q[MX + 2] = rhoS * vt[1];
-    a.q[EN] = (((S - s.v[0]) * u.q[EN] - pt * s.v[0]) + (ptS * sM + bn * (vb - vbS))) / e;  // 48
+    a.q[EN] = (((S - s.v[0]) * u.q[EN] - pt * s.v[0]) + (ptS * sM + bn * (vb - vbS))) * ie;  // 48
     a.q[BX] = bn;
     a.q[BX + 1] = bt[0];
     a.q[BX + 2] = bt[1];
+    w.vt[0] = vt[0];
+    w.vt[1] = vt[1];
+    w.vb = vbS;
   };
-  star(L, uL, sL, dL, ptL, aL);
-  star(R, uR, sR, dR, ptR, aR);
+  star(L, uL, sL, dL, ptL, aL, wL);
+  star(R, uR, sR, dR, ptR, aR, wR);
 
   // Inner states U**_L, U**_R (eqs. 59-63) and the Alfven speeds (eq. 51). With Bn -> 0 the
   // rotational waves merge with the contact and the ** states drop out (hydro-like limit).
@@ -90,34 +102,36 @@ inline Fan hlld_fan(const FaceState& L, const FaceState& R, const Cons& uL, cons
     const double sg = bn > 0.0 ? 1.0 : -1.0;
     const double inv = 1.0 / (sqL + sqR);
     for (int k = 0; k < 2; ++k) {
-      const double vl = aL.q[MX + 1 + k] / aL.q[RHO], vr = aR.q[MX + 1 + k] / aR.q[RHO];
+      const double vl = wL.vt[k], vr = wR.vt[k];
       const double bl = aL.q[BX + 1 + k], br = aR.q[BX + 1 + k];
       vtt[k] = ((sqL * vl + sqR * vr) + (br - bl) * sg) * inv;                // eqs. 59-60
       btt[k] = ((sqL * br + sqR * bl) + (sqL * sqR) * (vr - vl) * sg) * inv;  // eqs. 61-62
     }
     const double vbtt = sM * bn + vtt[0] * btt[0] + vtt[1] * btt[1];
-    auto inner = [&](Cons& c, double sq, double side) {
-      const Cons a = c;
-      const double vbS = (a.q[MX] * bn + a.q[MX + 1] * a.q[BX + 1] + a.q[MX + 2] * a.q[BX + 2]) / a.q[RHO];
+    auto inner = [&](Cons& c, double sq, double side, const StarV& w) {
       for (int k = 0; k < 2; ++k) {
-        c.q[MX + 1 + k] = a.q[RHO] * vtt[k];
+        c.q[MX + 1 + k] = c.q[RHO] * vtt[k];
         c.q[BX + 1 + k] = btt[k];
       }
-      c.q[EN] = a.q[EN] + side * sq * (vbS - vbtt) * sg;  // eq. 63
+      c.q[EN] = c.q[EN] + side * sq * (w.vb - vbtt) * sg;  // eq. 63
     };
-    inner(cL, sqL, -1.0);
-    inner(cR, sqR, +1.0);
+    inner(cL, sqL, -1.0, wL);
+    inner(cR, sqR, +1.0, wR);
   }
 
   // Admissibility; the tolerance absorbs rounding in the degenerate S* = S, S* = S_M limits.
   const double tol = 1e-12 * (std::fabs(sL) + std::fabs(sR));
-  auto pgas_ok = [&](const Cons& c) {
+  // The gas pressure of a star state from its energy (the jump conditions, not the equation of
+  // state), with its velocity (S_M, v_t) as solved rather than divided out of the momentum.
+  auto pgas_ok = [&](const Cons& c, const double* vt) {
     const double b2 = c.q[BX] * c.q[BX] + c.q[BX + 1] * c.q[BX + 1] + c.q[BX + 2] * c.q[BX + 2];
-    return ptS - 0.5 * b2 > 0.0 && gas_pressure(c, gamma) > 0.0 && finite(c);
+    const double v2 = sM * sM + vt[0] * vt[0] + vt[1] * vt[1];
+    const double pg = (gamma - 1.0) * (c.q[EN] - 0.5 * c.q[RHO] * v2 - 0.5 * b2);
+    return ptS - 0.5 * b2 > 0.0 && pg > 0.0 && finite(c);
   };
   const bool admissible_but_order = den > 0.0 && std::isfinite(sM) && std::isfinite(ptS) && aL.q[RHO] > 0.0 &&
-                                    aR.q[RHO] > 0.0 && sL < sM && sM < sR && pgas_ok(aL) && pgas_ok(aR) &&
-                                    (!rotational || (pgas_ok(cL) && pgas_ok(cR)));
+                                    aR.q[RHO] > 0.0 && sL < sM && sM < sR && pgas_ok(aL, wL.vt) &&
+                                    pgas_ok(aR, wR.vt) && (!rotational || (pgas_ok(cL, vtt) && pgas_ok(cR, vtt)));
   const bool admissible = admissible_but_order && sLs >= sL - tol && sRs <= sR + tol;
   if (!admissible) {
     const bool order_only = admissible_but_order && !(sLs >= sL - tol && sRs <= sR + tol);

@@ -103,6 +103,7 @@ struct TaskRunner {
     for (int i = C.first; i < C.first + C.count; ++i) {
       I.drift(i, P.ti_now, P.tick);
       if (p.active(i)) {
+        if (!P.initial) predict_h(P, i);
         p.omega[i] = 0;
         p.domega_dh[i] = 0;
       } else {
@@ -112,6 +113,17 @@ struct TaskRunner {
       }
     }
     refresh_cell_bounds(cs, c, p, Dim);
+  }
+
+  // The starting guess of the h iteration: h follows the volume of a fluid element,
+  // d ln h / dt = (div v) / Dim, with the velocity divergence of the last evaluation over the time
+  // since (the drift of h of SWIFT and GIZMO). The iteration converges to the same tolerance from
+  // any guess; from this one, about half the particles need no walk beyond the density pass.
+  void predict_h(Passes<Dim, S>& P, int i) {
+    const double* g = &p.grad[i * p.n_grad * 3];
+    double divv = 0;
+    for (int d = 0; d < Dim; ++d) divv += g[(W_VX + d) * 3 + d];
+    p.h[i] = std::min(p.h[i] * std::exp(divv * P.dt_own(i) / Dim), P.hcap);
   }
 
   // Finish h and the volumes, build the predicted primitives of Eq. 26 and reset the gradient sums.

@@ -1,0 +1,111 @@
+// The roofs of one core, measured with the compiler and flags of the build it is part of
+// (docs/performance.md, "Roofline"): the double-precision arithmetic rate of independent
+// multiply-add chains, the rate of scalar divisions and square roots, and the memory bandwidth of the STREAM triad (McCalpin 1995) on arrays
+// far larger than the last-level cache. Prints one JSON object.
+//
+//   vpmhd_machine [--mib N]    (N: MiB per triad array, default 256)
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+double seconds_since(clock_type::time_point t0) {
+  return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+// 32 independent chains a = a * x + y: enough to cover the latency of the multiply and the add
+// on every pipe at the build's vector width; 2 flops per element per iteration.
+double arithmetic_rate(double& sink) {
+  constexpr int kChains = 32;
+  alignas(64) double a[kChains];
+  for (int k = 0; k < kChains; ++k) a[k] = 1.0 + 1e-3 * k;
+  const double x = 0.999999999, y = 1e-9;
+  double best = 0;
+  for (int rep = 0; rep < 5; ++rep) {
+    const long iters = 20'000'000;
+    const auto t0 = clock_type::now();
+    for (long it = 0; it < iters; ++it)
+      for (int k = 0; k < kChains; ++k) a[k] = a[k] * x + y;
+    const double dt = seconds_since(t0);
+    best = std::max(best, 2.0 * kChains * static_cast<double>(iters) / dt);
+  }
+  for (int k = 0; k < kChains; ++k) sink += a[k];
+  return best;
+}
+
+// Independent scalar divisions and square roots, one chain each: the rate of the unit that
+// serves both, which the face solves lean on (the scalar form, as the solver code compiles to).
+[[gnu::optimize("no-tree-vectorize")]] double divide_sqrt_rate(double& sink) {
+  constexpr int kChains = 16;
+  double a[kChains], b[kChains];
+  for (int k = 0; k < kChains; ++k) {
+    a[k] = 1.0 + 1e-3 * k;
+    b[k] = 2.0 + 1e-3 * k;
+  }
+  double best = 0;
+  for (int rep = 0; rep < 5; ++rep) {
+    const long iters = 2'000'000;
+    const auto t0 = clock_type::now();
+    for (long it = 0; it < iters; ++it)
+      for (int k = 0; k < kChains; ++k) {
+        a[k] = 1.5 / a[k];
+        b[k] = std::sqrt(b[k]) + 1.0;
+      }
+    const double dt = seconds_since(t0);
+    best = std::max(best, 2.0 * kChains * static_cast<double>(iters) / dt);
+  }
+  for (int k = 0; k < kChains; ++k) sink += a[k] + b[k];
+  return best;
+}
+
+// STREAM's triad a = b + s c, counted as STREAM counts it: 24 bytes per element (the write
+// allocation of a is not counted), best of 5.
+double triad_bandwidth(std::size_t n, double& sink) {
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  const double s = 3.0;
+  double best = 0;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto t0 = clock_type::now();
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + s * c[i];
+    const double dt = seconds_since(t0);
+    best = std::max(best, 24.0 * static_cast<double>(n) / dt);
+    sink += a[n / 2];
+  }
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long mib = 256;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "--mib" && k + 1 < argc) {
+      mib = std::strtol(argv[++k], nullptr, 10);
+    } else {
+      std::fprintf(stderr, "vpmhd_machine: unknown option %s; usage: vpmhd_machine [--mib N]\n", a.c_str());
+      return 2;
+    }
+  }
+  if (mib < 1) {
+    std::fprintf(stderr, "vpmhd_machine: --mib must be at least 1\n");
+    return 2;
+  }
+  double sink = 0;
+  const double flops = arithmetic_rate(sink);
+  const double divs = divide_sqrt_rate(sink);
+  const std::size_t n = static_cast<std::size_t>(mib) * 1024 * 1024 / sizeof(double);
+  const double bw = triad_bandwidth(n, sink);
+  std::printf(
+      "{\"peak_gflops\": %.3f, \"div_sqrt_per_ns\": %.3f, \"triad_gbs\": %.3f, \"triad_mib_per_array\": %ld, "
+      "\"checksum\": %.6g}\n",
+      flops * 1e-9, divs * 1e-9, bw * 1e-9, mib, sink);
+  return 0;
+}
