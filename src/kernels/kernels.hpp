@@ -62,16 +62,17 @@ struct Kernel {
       return;
     }
     switch (type) {
-      case KernelType::CubicSpline:
-        if (q < 0.5) {
-          w = 1.0 - 6.0 * q * q + 6.0 * q * q * q;
-          dw = -12.0 * q + 18.0 * q * q;
-        } else {
-          const double t = 1.0 - q;
-          w = 2.0 * t * t * t;
-          dw = -6.0 * t * t;
-        }
+      case KernelType::CubicSpline: {
+        // Both pieces, then a select: neighbours fall on either side of q = 1/2 at random, and a
+        // mispredicted branch costs more than the other piece.
+        const double t = 1.0 - q;
+        const double w_in = 1.0 - 6.0 * q * q + 6.0 * q * q * q, dw_in = -12.0 * q + 18.0 * q * q;
+        const double w_out = 2.0 * t * t * t, dw_out = -6.0 * t * t;
+        const bool inner = q < 0.5;
+        w = inner ? w_in : w_out;
+        dw = inner ? dw_in : dw_out;
         return;
+      }
       case KernelType::WendlandC2:
         if constexpr (Dim == 1) {
           const double t = 1.0 - q;
@@ -99,8 +100,9 @@ struct Kernel {
     dw = 0;
   }
 
-  static inline double inv_pow(double H) {
-    const double hi = 1.0 / H;
+  // 1/H^Dim from 1/H: the support is inverted once per evaluation (divisions are the pair loops'
+  // bottleneck, docs/performance.md "Roofline").
+  static inline double inv_pow_of_inverse(double hi) {
     if constexpr (Dim == 1)
       return hi;
     else if constexpr (Dim == 2)
@@ -110,19 +112,21 @@ struct Kernel {
   }
 
   inline double W(double r, double H) const {
+    const double hi = 1.0 / H;
     double w, dw;
-    shape(r / H, w, dw);
-    return sigma * inv_pow(H) * w;
+    shape(r * hi, w, dw);
+    return sigma * inv_pow_of_inverse(hi) * w;
   }
   // W, dW/dr and dW/dH in one evaluation (the density pass needs all three).
   inline void eval(double r, double H, double& Wv, double& dWdr, double& dWdH) const {
-    const double q = r / H;
+    const double hi = 1.0 / H;
+    const double q = r * hi;
     double w, dw;
     shape(q, w, dw);
-    const double norm = sigma * inv_pow(H);
+    const double norm = sigma * inv_pow_of_inverse(hi);
     Wv = norm * w;
-    dWdr = norm * dw / H;
-    dWdH = -norm / H * (Dim * w + q * dw);
+    dWdr = norm * dw * hi;
+    dWdH = -norm * hi * (Dim * w + q * dw);
   }
 };
 
