@@ -59,17 +59,23 @@ def main():
             print(f"{scene:15s} {res:4d} {scheme:6s} {hydro} threads={t}: {r['us_per_update']:.3f} us/update, "
                   f"{r['per_core_updates_per_s']:.4g} updates/s/core, {r['bytes_per_particle']} B/particle", flush=True)
     # The GIZMO comparison: the whole run to t = 0.2 at 128^2 on one core.
+    # With the scene's global steps and with individual steps (GIZMO's runs used individual steps).
     gizmo = []
     for scheme in ["direct", "cg", "vp"]:
-        r = run(a.binary, "orszag_tang_2d", ["Scene.resolution=128", f"MHD.scheme={scheme}", "TimeIntegration.time_end=0.2"], 1)
-        r.update(scheme=scheme, gizmo_s=GIZMO_S[scheme], gizmo_us=GIZMO_US[scheme])
-        r["ratio_to_gizmo"] = r["wall_s"] / r["gizmo_s"]
-        r["update_ratio_to_gizmo"] = r["us_per_update"] / r["gizmo_us"]
-        gizmo.append(r)
-        print(f"orszag_tang_2d 128^2 to t=0.2, {scheme}, 1 thread: {r['wall_s']:.2f} s in {r['steps']} steps "
-              f"({r['us_per_update']:.2f} us/update) vs GIZMO {GIZMO_NAME[scheme]} {r['gizmo_s']} s "
-              f"({r['gizmo_us']} us/update): time ratio {r['ratio_to_gizmo']:.2f} (target <= 0.25), "
-              f"per-update ratio {r['update_ratio_to_gizmo']:.2f} (target: <= 3 us/update)", flush=True)
+        for global_step in ("true", "false"):
+            r = run(a.binary, "orszag_tang_2d", ["Scene.resolution=128", f"MHD.scheme={scheme}",
+                                                 "TimeIntegration.time_end=0.2",
+                                                 f"TimeIntegration.global_step={global_step}"], 1)
+            r.update(scheme=scheme, global_step=global_step == "true", gizmo_s=GIZMO_S[scheme],
+                     gizmo_us=GIZMO_US[scheme])
+            r["ratio_to_gizmo"] = r["wall_s"] / r["gizmo_s"]
+            r["update_ratio_to_gizmo"] = r["us_per_update"] / r["gizmo_us"]
+            gizmo.append(r)
+            steps = "global" if global_step == "true" else "individual"
+            print(f"orszag_tang_2d 128^2 to t=0.2, {scheme}, {steps} steps, 1 thread: {r['wall_s']:.2f} s in "
+                  f"{r['steps']} steps ({r['us_per_update']:.2f} us/update) vs GIZMO {GIZMO_NAME[scheme]} "
+                  f"{r['gizmo_s']} s ({r['gizmo_us']} us/update): time ratio {r['ratio_to_gizmo']:.2f} (target <= 0.25), "
+                  f"per-update ratio {r['update_ratio_to_gizmo']:.2f} (target: <= 3 us/update)", flush=True)
     print("\nratios within this run:")
     for t in threads:
         base = next(r for r in rows if r["threads"] == t and r["scene"] == "orszag_tang_2d" and r["scheme"] == "none"

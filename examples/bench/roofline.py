@@ -11,8 +11,10 @@ two per lane. Instructions are attributed to the function they belong to, and a 
 pass by its name (the pair walks carry the pass in their template arguments); a helper shared
 by passes (the kernel, the Riemann solver) is split among its callers in proportion to the
 instructions each call edge executed. Bytes from memory are the simulated last-level misses
-(reads and write-backs) times the 64-byte line. Two runs that differ only in their number of
-steps are subtracted, so start-up is excluded. Times per pass come from a task dump of the same
+(read and write misses, each a line brought in; the write-back of a dirty line is not counted,
+so the traffic is at most twice this) times the 64-byte line, with the first and last cache
+levels as the kernel describes them (/sys/devices/system/cpu/cpu0/cache). Two runs that differ
+only in their number of steps are subtracted, so start-up is excluded. Times per pass come from a task dump of the same
 configuration run natively (docs/task_dumps.md).
 
     /usr/bin/python3 examples/bench/roofline.py --build build [--schemes direct,vp]
@@ -178,6 +180,32 @@ def label_of(name):
     return None
 
 
+def cache_options():
+    """callgrind's D1 and LL from the kernel's cache description: the CPUID that Valgrind reads
+    inside a virtual machine can describe a last-level cache that is not there."""
+    opts = []
+    base = "/sys/devices/system/cpu/cpu0/cache"
+    found = {}
+    for idx in sorted(os.listdir(base)) if os.path.isdir(base) else []:
+        d = os.path.join(base, idx)
+        try:
+            level = int(open(os.path.join(d, "level")).read())
+            kind = open(os.path.join(d, "type")).read().strip()
+            size = open(os.path.join(d, "size")).read().strip()
+            ways = int(open(os.path.join(d, "ways_of_associativity")).read())
+            line = int(open(os.path.join(d, "coherency_line_size")).read())
+        except (OSError, ValueError):
+            continue
+        nbytes = int(size[:-1]) * 1024 if size.endswith("K") else int(size)
+        found[(level, kind)] = (nbytes, ways, line)
+    if (1, "Data") in found:
+        opts.append("--D1=%d,%d,%d" % found[(1, "Data")])
+    last = max((k for k in found if k[1] in ("Unified", "Data")), default=None)
+    if last and last[0] > 1:
+        opts.append("--LL=%d,%d,%d" % found[last])
+    return opts
+
+
 def run_cmd(vpmhd, scheme, res, steps, outdir, extra):
     return [vpmhd, "run", "--scene", "orszag_tang_2d", "--set", f"Scene.resolution={res}", "--set",
             f"MHD.scheme={scheme}", "--set", f"TimeIntegration.max_steps={steps}", "--set",
@@ -187,6 +215,7 @@ def run_cmd(vpmhd, scheme, res, steps, outdir, extra):
 def counted(args, scheme, steps, fp_table, tmp):
     out = os.path.join(tmp, f"cg.{scheme}.{steps}")
     cmd = ["valgrind", "--tool=callgrind", "--dump-instr=yes", "--cache-sim=yes", f"--callgrind-out-file={out}"]
+    cmd += cache_options()
     cmd += run_cmd(args.vpmhd, scheme, args.resolution, steps, os.path.join(tmp, "run"), [])
     subprocess.run(cmd, check=True, capture_output=True)
     return Profile(out, args.vpmhd, fp_table).by_group(label_of)
