@@ -104,13 +104,13 @@ class Profile:
                     parts = line.split()
                     a = pos(parts[0], 0)
                     b = pos(parts[1], 1)
-                    last[0], last[1] = a, b
                     costs = [int(x) for x in parts[2:]]
-                    if skip_next:
+                    if skip_next:  # a call's inclusive cost, at the call site
                         skip_next = False
                         if cfn != fn:
                             self.edges[cfn][fn] += costs[0] if costs else 0
                         continue
+                    last[0], last[1] = a, b
                     sc = self.self_cost[fn]
                     for k, v in enumerate(costs):
                         sc[k] += v
@@ -120,6 +120,10 @@ class Profile:
                             sc[len(EVENTS)] += fd[0] * costs[0]
                             sc[len(EVENTS) + 1] += fd[1] * costs[0]
                     continue
+                if line.startswith("events:") and line.split()[1:] != EVENTS:
+                    sys.exit(f"roofline.py: {path}: events {line.split()[1:]}, expected {EVENTS}")
+                if line.startswith("positions:") and line.split()[1:] != ["instr", "line"]:
+                    sys.exit(f"roofline.py: {path}: positions {line.split()[1:]}, expected instr line")
                 key, _, val = line.partition("=")
                 if key == "ob":
                     ob = ref(objs, val)

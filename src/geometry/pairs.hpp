@@ -50,13 +50,15 @@ struct PairDriver {
     fn(i, j, dx, r2, ui, uj);
   }
 
-  // Squared distance from particle k, moved by `shift`, to cell C's bounding box.
+  // Squared distance from particle k, moved by `kshift`, to cell C's bounding box moved by
+  // `cshift`. Each side is rounded as visit() rounds it (x_j + shift, then minus x_i), so the
+  // distance never exceeds the pair's r in floating point either.
   template <int Dim>
-  double to_box2(int k, double sign, const double* shift, const Cell& C) const {
+  double to_box2(int k, const double* kshift, const Cell& C, const double* cshift) const {
     double d2 = 0;
     for (int d = 0; d < Dim; ++d) {
-      const double x = p.x[d][k] + sign * shift[d];
-      const double gap = std::max(C.lo[d] - x, x - C.hi[d]);
+      const double x = p.x[d][k] + kshift[d];
+      const double gap = std::max((C.lo[d] + cshift[d]) - x, x - (C.hi[d] + cshift[d]));
       if (gap > 0) d2 += gap * gap;
     }
     return d2;
@@ -71,6 +73,7 @@ struct PairDriver {
     const Cell& A = cs.cells[a];
     const Cell& B = cs.cells[b];
     const double* sh = img.dx.data();
+    static constexpr double none[3] = {0, 0, 0};
     constexpr int kMax = 64;
     if (B.count > kMax) {  // a leaf that could not be split further: the plain loop
       for (int i = A.first; i < A.first + A.count; ++i)
@@ -81,12 +84,12 @@ struct PairDriver {
     int nc = 0;
     for (int j = B.first; j < B.first + B.count; ++j) {
       const double R = reach * std::max(p.h[j], A.hmax);
-      if (to_box2<Dim>(j, 1.0, sh, A) < R * R) cols[nc++] = j;
+      if (to_box2<Dim>(j, sh, A, none) < R * R) cols[nc++] = j;
     }
     if (nc == 0) return;
     for (int i = A.first; i < A.first + A.count; ++i) {
       const double R = reach * std::max(p.h[i], B.hmax);
-      if (to_box2<Dim>(i, -1.0, sh, B) >= R * R) continue;
+      if (to_box2<Dim>(i, none, B, sh) >= R * R) continue;
       for (int k = 0; k < nc; ++k) visit<Dim>(i, cols[k], sh, upd, fn);
     }
   }
