@@ -225,6 +225,14 @@ def counted(args, scheme, steps, fp_table, tmp):
     return Profile(out, args.vpmhd, fp_table).by_group(label_of)
 
 
+def group_of_task(task_type):
+    """The pass of a self or pair task (docs/task_dumps.md); every other task is "other"."""
+    pass_name, _, shape = task_type.rpartition("_")
+    if shape not in ("self", "pair"):
+        return "other"
+    return pass_name if pass_name in ("density", "gradient", "flux") else "scheme"
+
+
 def timed(args, scheme, tmp):
     """Seconds per step of each group, from a native task dump of steps 4-5."""
     d = os.path.join(tmp, "dump")
@@ -235,11 +243,7 @@ def timed(args, scheme, tmp):
     for st in (4, 5):
         with open(os.path.join(d, f"tasks_step_{st:06d}.csv")) as fh:
             for r in csv.DictReader(fh):
-                t = r["type"]
-                g = ("density" if t.startswith("density_") else "gradient" if t.startswith("gradient_") and
-                     t != "gradient_ghost" else "flux" if t in ("flux_self", "flux_pair") else
-                     "scheme" if t.endswith("_self") or t.endswith("_pair") else "other")
-                per[g] += (int(r["end_ns"]) - int(r["start_ns"])) * 1e-9 / 2
+                per[group_of_task(r["type"])] += (int(r["end_ns"]) - int(r["start_ns"])) * 1e-9 / 2
     with open(os.path.join(d, "statistics.csv")) as fh:
         rows = [r for r in csv.DictReader(fh) if int(r["step"]) in (4, 5)]
     wall = sum(float(r["wall_ms"]) for r in rows) * 1e-3 / 2

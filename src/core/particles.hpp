@@ -128,4 +128,14 @@ struct Particles {
   std::size_t bytes_per_particle() const;
 };
 
+// div v of particle i from the velocity gradient of its last evaluation (d v_k / d x_d at
+// grad[(i n_grad + W_VX + k) 3 + d]).
+template <int Dim>
+inline double velocity_divergence(const Particles& p, std::size_t i) {
+  const double* gv = &p.grad[(i * p.n_grad + W_VX) * 3];
+  double div = 0;
+  for (int d = 0; d < Dim; ++d) div += gv[3 * d + d];
+  return div;
+}
+
 }  // namespace vpmhd

@@ -50,20 +50,6 @@ struct PairDriver {
     fn(i, j, dx, r2, ui, uj);
   }
 
-  // Squared distance from particle k, moved by `kshift`, to cell C's bounding box moved by
-  // `cshift`. Each side is rounded as visit() rounds it (x_j + shift, then minus x_i), so the
-  // distance never exceeds the pair's r in floating point either.
-  template <int Dim>
-  double to_box2(int k, const double* kshift, const Cell& C, const double* cshift) const {
-    double d2 = 0;
-    for (int d = 0; d < Dim; ++d) {
-      const double x = p.x[d][k] + kshift[d];
-      const double gap = std::max((C.lo[d] + cshift[d]) - x, x - (C.hi[d] + cshift[d]));
-      if (gap > 0) d2 += gap * gap;
-    }
-    return d2;
-  }
-
   // Two leaves of up to Runtime.cell_split_size particles each: most of their |A| x |B|
   // candidates are out of reach, since an interacting i lies within reach * max(h_i, hmax_B) of
   // B's box (and j of A's). The rows and columns that cannot interact are dropped first; the
@@ -84,12 +70,12 @@ struct PairDriver {
     int nc = 0;
     for (int j = B.first; j < B.first + B.count; ++j) {
       const double R = reach * std::max(p.h[j], A.hmax);
-      if (to_box2<Dim>(j, sh, A, none) < R * R) cols[nc++] = j;
+      if (point_box_distance2<Dim>(p, j, sh, A, none) < R * R) cols[nc++] = j;
     }
     if (nc == 0) return;
     for (int i = A.first; i < A.first + A.count; ++i) {
       const double R = reach * std::max(p.h[i], B.hmax);
-      if (to_box2<Dim>(i, none, B, sh) >= R * R) continue;
+      if (point_box_distance2<Dim>(p, i, none, B, sh) >= R * R) continue;
       for (int k = 0; k < nc; ++k) visit<Dim>(i, cols[k], sh, upd, fn);
     }
   }

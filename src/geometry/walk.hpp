@@ -1,6 +1,7 @@
 #pragma once
 // Tree walks behind the self and pair tasks: recurse into sub-cell pairs and prune those
 // whose bounding boxes are farther apart than the larger support radius inside them.
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -23,6 +24,21 @@ inline double box_distance2(const Cell& a, const Cell& b, const std::array<doubl
   double d2 = 0;
   for (int d = 0; d < Dim; ++d) {
     const double gap = std::max(a.lo[d] - (b.hi[d] + shift[d]), (b.lo[d] + shift[d]) - a.hi[d]);
+    if (gap > 0) d2 += gap * gap;
+  }
+  return d2;
+}
+
+// Squared distance from particle k, moved by `kshift`, to cell C's bounding box moved by
+// `cshift`. Each side is rounded as a pair's separation is (x_j + shift, then minus x_i), so the
+// distance never exceeds that separation in floating point either: a prune by it drops no pair.
+template <int Dim>
+inline double point_box_distance2(const Particles& p, int k, const double* kshift, const Cell& C,
+                                  const double* cshift) {
+  double d2 = 0;
+  for (int d = 0; d < Dim; ++d) {
+    const double x = p.x[d][k] + kshift[d];
+    const double gap = std::max((C.lo[d] + cshift[d]) - x, x - (C.hi[d] + cshift[d]));
     if (gap > 0) d2 += gap * gap;
   }
   return d2;

@@ -102,13 +102,8 @@ struct Passes {
   void density_point_walk(int i, double H, int c, const std::array<double, 3>& sh, double& om, double& dom) const {
     const Cell& C = cs.cells[c];
     if (C.count == 0) return;
-    double d2 = 0;
-    for (int d = 0; d < Dim; ++d) {
-      const double xi = p.x[d][i] - sh[d];
-      const double gap = std::max(C.lo[d] - xi, xi - C.hi[d]);
-      if (gap > 0) d2 += gap * gap;
-    }
-    if (d2 >= H * H) return;
+    static constexpr double none[3] = {0, 0, 0};
+    if (point_box_distance2<Dim>(p, i, none, C, sh.data()) >= H * H) return;
     if (!C.leaf()) {
       for (int o = 0; o < C.n_children; ++o) density_point_walk(i, H, C.child_first + o, sh, om, dom);
       return;
@@ -167,9 +162,6 @@ struct Passes {
   }
 
   // ---------------------------------------------------------------- gradients (Eq. 9)
-  inline double gval(int i, int f) const {
-    return f < p.n_prim ? p.prim[i * p.n_prim + f] : p.extra[i * p.n_extra + (f - p.n_prim)];
-  }
   void gradient_self(int c) {
     pairs().template self_task<Dim>(c, ActiveMask{p}, [&](int i, int j, const double* dx, double r2, bool ui, bool uj) {
       gradient_ij(i, j, dx, r2, ui, uj);
@@ -263,8 +255,8 @@ struct Passes {
     const double reach = 0.5 * p.rmax[i];
     // Only the reconstructed primitives: potentials' gradients define B and stay unlimited.
     for (int f = 0; f < p.n_prim; ++f)
-      limit_slope<Dim>(&p.grad[(i * ng + f) * 3], gval(i, f), p.gmin[i * p.n_prim + f], p.gmax[i * p.n_prim + f],
-                       reach, cfg.beta);
+      limit_slope<Dim>(&p.grad[(i * ng + f) * 3], p.prim[i * p.n_prim + f], p.gmin[i * p.n_prim + f],
+                       p.gmax[i * p.n_prim + f], reach, cfg.beta);
   }
 
   // ---------------------------------------------------------------- fluxes (Eq. 10, 26)

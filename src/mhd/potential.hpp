@@ -102,8 +102,7 @@ struct SmoothedPotential : FieldFaces {
   static void predicted_field(const Particles& p, const PhysicsConfig& cfg, std::size_t i, double dt, double* B) {
     smoothed_field(&p.aux[i * p.n_aux], cfg, B);
     const double* gv = &p.grad[(i * p.n_grad + W_VX) * 3];  // d v_k / d x_d at gv[3 k + d]
-    double div = 0;
-    for (int d = 0; d < Dim; ++d) div += gv[3 * d + d];
+    const double div = velocity_divergence<Dim>(p, i);
     double dB[3];
     for (int k = 0; k < 3; ++k) {
       double s = 0;

@@ -99,7 +99,6 @@ struct TaskRunner {
   void drift(Passes<Dim, S>& P, int c) {
     Integrator<Dim, S> I{p, cfg};
     const Cell& C = cs.cells[c];
-    double up[N_CONS_MAX];
     for (int i = C.first; i < C.first + C.count; ++i) {
       I.drift(i, P.ti_now, P.tick);
       if (p.active(i)) {
@@ -107,12 +106,19 @@ struct TaskRunner {
         p.omega[i] = 0;
         p.domega_dh[i] = 0;
       } else {
-        const double dt = P.initial ? 0.0 : P.dt_own(i);
-        I.predicted(i, dt, up);
-        I.set_primitives(i, up, p.volume[i], dt);
+        predicted_primitives(P, I, i, p.volume[i]);
       }
     }
     refresh_cell_bounds(cs, c, p, Dim);
+  }
+
+  // The primitives of the predicted state of Eq. 26 now, with volume V (at start-up the initial
+  // state).
+  void predicted_primitives(Passes<Dim, S>& P, Integrator<Dim, S>& I, int i, double V) {
+    const double dt = P.initial ? 0.0 : P.dt_own(i);
+    double up[N_CONS_MAX];
+    I.predicted(i, dt, up);
+    I.set_primitives(i, up, V, dt);
   }
 
   // The starting guess of the h iteration: h follows the volume of a fluid element,
@@ -120,24 +126,18 @@ struct TaskRunner {
   // since (the drift of h of SWIFT and GIZMO). The iteration converges to the same tolerance from
   // any guess; from this one, about half the particles need no walk beyond the density pass.
   void predict_h(Passes<Dim, S>& P, int i) {
-    const double* g = &p.grad[i * p.n_grad * 3];
-    double divv = 0;
-    for (int d = 0; d < Dim; ++d) divv += g[(W_VX + d) * 3 + d];
-    p.h[i] = std::min(p.h[i] * std::exp(divv * P.dt_own(i) / Dim), P.hcap);
+    p.h[i] = std::min(p.h[i] * std::exp(velocity_divergence<Dim>(p, i) * P.dt_own(i) / Dim), P.hcap);
   }
 
   // Finish h and the volumes, build the predicted primitives of Eq. 26 and reset the gradient sums.
   void density_ghost(Passes<Dim, S>& P, int c) {
     Integrator<Dim, S> I{p, cfg};
     const int ng = p.n_grad;
-    double up[N_CONS_MAX];
     P.for_particles(c, [&](int i) {
       P.converge_h(i);
       const double V = 1.0 / p.omega[i];
       p.volume[i] = V;
-      const double dt = P.initial ? 0.0 : P.dt_own(i);
-      I.predicted(i, dt, up);
-      I.set_primitives(i, up, V, dt);
+      predicted_primitives(P, I, i, V);
       std::fill(&p.T[i * 9], &p.T[i * 9] + 9, 0.0);
       std::fill(&p.grad[i * ng * 3], &p.grad[i * ng * 3] + ng * 3, 0.0);
       p.rmax[i] = 0;
