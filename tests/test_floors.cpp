@@ -11,9 +11,9 @@
 using namespace vpmhd;
 
 namespace {
-// Without the dual-energy switch, the strong-field blast puts vp's particles on the floor
-// (docs/vp.md): the case that exercises the diagnostics.
-const std::vector<std::string> blast{"Scene.resolution=32", "Scene.B0=30", "MHD.scheme=vp",
+// With the paper's total energy and without the dual-energy switch, the strong-field blast puts
+// vp's particles on the floor (docs/vp.md): the case that exercises the diagnostics.
+const std::vector<std::string> blast{"Scene.resolution=32", "Scene.B0=30", "MHD.scheme=vp", "MHD.vp_energy=total",
                                      "TimeIntegration.time_end=0.1", "Snapshots.times=[]", "Hydro.dual_energy=0"};
 
 long on_floor_in_snapshot(const Simulation& sim, double floor) {

@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <cmath>
+
 #include "harness.hpp"
 #include "reference/fv_mhd_1d.hpp"
 #include "time/simulation.hpp"
@@ -30,12 +32,14 @@ double interp(const std::vector<double>& x, const std::vector<double>& y, double
   return y[k - 1] + t * (y[k] - y[k - 1]);
 }
 
-BrioWuErrors brio_wu_errors(const std::string& hydro, const std::string& scheme, bool global_step = true) {
-  auto sim = test::quiet_sim("brio_wu_1d", {"Hydro.scheme=" + hydro, "MHD.scheme=" + scheme,
-                                            std::string("TimeIntegration.global_step=") + (global_step ? "true" : "false")});
+BrioWuErrors brio_wu_errors(const std::string& hydro, const std::string& scheme, bool global_step = true,
+                            std::vector<std::string> extra = {}, const reference::FVResult& ref = brio_wu_reference()) {
+  std::vector<std::string> sets{"Hydro.scheme=" + hydro, "MHD.scheme=" + scheme,
+                                std::string("TimeIntegration.global_step=") + (global_step ? "true" : "false")};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  auto sim = test::quiet_sim("brio_wu_1d", sets);
   while (sim->step()) {}
   REQUIRE(sim->time() == Approx(0.2).epsilon(1e-15));
-  const auto& ref = brio_wu_reference();
   std::vector<double> rr, rb;
   for (const auto& q : ref.q) {
     rr.push_back(q.rho);
@@ -90,9 +94,31 @@ TEST_CASE("Brio-Wu 1D with individual time steps as accurate as with global step
       CHECK(s.l1_rho < 1.01 * g.l1_rho);
       if (std::string(scheme) == "direct") CHECK(s.l1_rho < (std::string(hydro) == "mfv" ? 0.0080 : 0.0105));
     }
-  const BrioWuErrors g = brio_wu_errors("mfv", "vp", true), s = brio_wu_errors("mfv", "vp", false);
-  WARN("Brio-Wu 1D vp-mfv: L1(rho) individual " << s.l1_rho << ", global " << g.l1_rho);
-  CHECK(s.l1_rho < 1.01 * g.l1_rho);
+  // vp-MFM met it only once its thermal energy followed the induced field (MHD.vp_energy,
+  // docs/vp.md): with the total energy it measured 0.0144 individual against 0.0128 global,
+  // now 0.01037 against 0.01042.
+  for (const char* hydro : {"mfm", "mfv"}) {
+    const BrioWuErrors g = brio_wu_errors(hydro, "vp", true), s = brio_wu_errors(hydro, "vp", false);
+    WARN("Brio-Wu 1D vp-" << hydro << ": L1(rho) individual " << s.l1_rho << ", global " << g.l1_rho);
+    CHECK(s.l1_rho < 1.01 * g.l1_rho);
+  }
+}
+
+TEST_CASE("Brio-Wu 1D: vp converges from 224 to 448 with the induction energy", "[validation][mhd][vp]") {
+  // Against the 8192-cell FV solution: at 448 the 2048-cell one is off by a third of the error.
+  static const reference::FVResult fine = reference::brio_wu_reference(8192);
+  for (const char* hydro : {"mfm", "mfv"}) {
+    const double e224 = brio_wu_errors(hydro, "vp", true, {}, fine).l1_rho;
+    const double e448 = brio_wu_errors(hydro, "vp", true, {"Scene.resolution=448"}, fine).l1_rho;
+    const double t448 = brio_wu_errors(hydro, "vp", true, {"Scene.resolution=448", "MHD.vp_energy=total"}, fine).l1_rho;
+    const double order = std::log2(e224 / e448);
+    WARN("Brio-Wu 1D vp-" << hydro << ": L1(rho) 224 " << e224 << ", 448 " << e448 << " (order " << order
+                          << "); with the total energy at 448 " << t448);
+    // Measured orders 0.73 (MFM) and 0.78 (MFV); direct's are 0.56 and 0.83. With the total
+    // energy the pressure's checkerboard stalls it (0.01280 -> 0.01247 for MFM: order 0.04).
+    CHECK(order > 0.5);
+    CHECK(e448 < 0.8 * t448);  // measured 0.52 and 0.44
+  }
 }
 
 TEST_CASE("Orszag-Tang 2D at 64x64 to t=0.5: conservation and point symmetry", "[regression][mhd][long]") {

@@ -1,6 +1,7 @@
-// Positivity with the dual-energy switch (src/hydro/dual_energy.hpp, docs/vp.md "Positivity"):
-// where vp lost it — the strong-field blast and Orszag–Tang's rarefactions — no particle ends on
-// Hydro.u_floor, the blast keeps its point symmetry, and the energy the switch adds is bounded.
+// Positivity (docs/vp.md, "Positivity" and "The thermal energy"): where vp lost it — the
+// strong-field blast and Orszag–Tang's rarefactions — no particle ends on Hydro.u_floor, the
+// blast keeps its point symmetry, and the energy the induction formulation or the dual-energy
+// switch (src/hydro/dual_energy.hpp) moves is bounded.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -58,8 +59,7 @@ Outcome run(const std::string& scene, const std::vector<std::string>& sets, doub
 
 }  // namespace
 
-TEST_CASE("vp's strong-field blast stays off the floor and point-symmetric with the dual-energy switch",
-          "[regression][floors]") {
+TEST_CASE("vp's strong-field blast stays off the floor and point-symmetric", "[regression][floors]") {
   const std::vector<std::string> blast{"Scene.resolution=32", "Scene.B0=30", "TimeIntegration.time_end=0.1",
                                        "Snapshots.times=[]"};
   auto with = [&](std::vector<std::string> extra) {
@@ -69,24 +69,38 @@ TEST_CASE("vp's strong-field blast stays off the floor and point-symmetric with 
   };
   const Outcome vp = run("mhd_blast_2d", with({"MHD.scheme=vp"}), 0.5, 0.75);
   const Outcome direct = run("mhd_blast_2d", with({"MHD.scheme=direct"}), 0.5, 0.75);
-  const Outcome vp_off = run("mhd_blast_2d", with({"MHD.scheme=vp", "Hydro.dual_energy=0"}), 0.5, 0.75);
-  WARN("blast 32^2 B0=30 t=0.1: floored max vp " << vp.floored_max << " (switch off " << vp_off.floored_max
-                                                 << "), direct " << direct.floored_max << "; switched vp "
-                                                 << vp.switched_max << "; symmetry vp " << vp.symmetry << " (off "
-                                                 << vp_off.symmetry << "), direct " << direct.symmetry
-                                                 << "; energy change vp " << vp.energy_change);
-  // Before the switch vp ended with 826 particles on the floor here and direct with 34.
-  CHECK(vp_off.floored_max > 100);
-  CHECK(vp.floored_max <= direct.floored_max);
+  const Outcome vp_bare = run("mhd_blast_2d", with({"MHD.scheme=vp", "Hydro.dual_energy=0"}), 0.5, 0.75);
+  const Outcome total = run("mhd_blast_2d", with({"MHD.scheme=vp", "MHD.vp_energy=total"}), 0.5, 0.75);
+  const Outcome total_bare =
+      run("mhd_blast_2d", with({"MHD.scheme=vp", "MHD.vp_energy=total", "Hydro.dual_energy=0"}), 0.5, 0.75);
+  WARN("blast 32^2 B0=30 t=0.1: floored max vp " << vp.floored_max << " (switch off " << vp_bare.floored_max
+                                                 << "; total energy " << total.floored_max << ", switch off "
+                                                 << total_bare.floored_max << "), direct " << direct.floored_max
+                                                 << "; switched vp " << vp.switched_max << " (total energy "
+                                                 << total.switched_max << "); symmetry vp " << vp.symmetry
+                                                 << " (switch off " << vp_bare.symmetry << "; total energy "
+                                                 << total.symmetry << ", switch off " << total_bare.symmetry
+                                                 << "), direct " << direct.symmetry << "; energy change vp "
+                                                 << vp.energy_change << " (total energy " << total.energy_change
+                                                 << ")");
+  // With the paper's total energy and no switch vp ends with hundreds of particles on the floor
+  // here (826 before the switch existed) and direct with 34; the switch keeps them off.
+  CHECK(total_bare.floored_max > 100);
+  CHECK(total.floored_max == 0);
+  CHECK(total.switched_max > 0);
+  CHECK(total_bare.symmetry > 1e-5);  // the floor breaks the symmetry to 1e-3
+  // With the induction energy the pressure no longer takes up the field's mismatch, and far
+  // fewer particles reach the floor without the switch (measured 124 against 838); with it none.
+  CHECK(vp_bare.floored_max < total_bare.floored_max / 4);
   CHECK(vp.floored_max == 0);
-  CHECK(vp.switched_max > 0);  // it is the switch that keeps them off
-  // Symmetric to round-off accumulated over the run (measured 1.8e-10; direct 7.2e-13), where
-  // the floor broke it to 1e-3.
-  CHECK(vp.symmetry < 1e-9);
-  CHECK(vp_off.symmetry > 1e-5);
-  // E is left as the fluxes made it: the energy error is the scheme's (measured 2.2e-3; 3.5e-4
-  // without the switch), not the +2.4 % a reset of E to the entropy's u gives.
+  CHECK(vp.floored_max <= direct.floored_max);
+  // Symmetric to round-off (measured 4.2e-12, direct 9.7e-13; with the total energy 5.8e-10).
+  CHECK(vp.symmetry < 1e-11);
+  CHECK(total.symmetry < 1e-9);
+  // The energy moved at the kicks stays below a percent (measured 8.9e-5; the total energy with
+  // the switch 2.0e-3, where E is left as the fluxes made it).
   CHECK(vp.energy_change < 0.01);
+  CHECK(total.energy_change < 0.01);
 }
 
 TEST_CASE("Orszag-Tang at 64x64, vp-MFM, to t=1.2 never touches the floor", "[regression][floors][long]") {

@@ -55,10 +55,13 @@ TEST_CASE("mixed time bins conserve mass momentum and energy to round-off", "[re
                         Case{"sedov_2d", "mfm", "vp"}, Case{"sedov_2d", "mfv", "vp"}, Case{"sedov_2d", "mfm", "ep"},
                         Case{"sedov_2d", "mfv", "ep"}}) {
     // The MHD runs are a magnetised blast; Powell and Dedner are off because their sources are
-    // not conservative by design.
+    // not conservative by design, and vp and ep keep the total energy of the paper
+    // (MHD.vp_energy=total): the exchanges are what this test checks, and the induction
+    // formulation moves E at each kick on purpose.
     auto sim = test::quiet_sim(
         k.scene, {"Scene.resolution=48", std::string("Hydro.scheme=") + k.hydro, std::string("MHD.scheme=") + k.mhd,
-                  "TimeIntegration.max_steps=100", "MHD.powell=false", "MHD.dedner=false", "MHD.B0=[0.02, 0.01, 0]"});
+                  "TimeIntegration.max_steps=100", "MHD.powell=false", "MHD.dedner=false", "MHD.B0=[0.02, 0.01, 0]",
+                  "MHD.vp_energy=total"});
     sim->initialise();
     const Totals t0 = sim->totals();
     std::set<int> bins;

@@ -4,6 +4,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <numeric>
+
 #include "harness.hpp"
 #include "time/simulation.hpp"
 
@@ -190,14 +193,66 @@ TEST_CASE("vp runs: Orszag-Tang 2D to t=1 and 3D to t=0.5 with energy bounded", 
     while (sim->step()) {}
     return std::fabs(sim->totals().e_total() - e0) / e0;
   };
-  const double e2 = run("orszag_tang_2d",
-                        {"MHD.scheme=vp", "Scene.resolution=64", "TimeIntegration.time_end=1.0", "Snapshots.times=[]"});
-  const double e3 = run("orszag_tang_3d",
-                        {"MHD.scheme=vp", "Scene.resolution=16", "TimeIntegration.time_end=0.5", "Snapshots.times=[]"});
-  WARN("vp energy change: OT 2D 64^2 t=1 " << e2 << ", OT 3D 16^3 t=0.5 " << e3);
-  // Powell's energy term is the only non-conservative one; bounds ~30% over the measured values.
+  auto both = [&](const std::string& energy) {
+    return std::make_pair(run("orszag_tang_2d", {"MHD.scheme=vp", "MHD.vp_energy=" + energy, "Scene.resolution=64",
+                                                 "TimeIntegration.time_end=1.0", "Snapshots.times=[]"}),
+                          run("orszag_tang_3d", {"MHD.scheme=vp", "MHD.vp_energy=" + energy, "Scene.resolution=16",
+                                                 "TimeIntegration.time_end=0.5", "Snapshots.times=[]"}));
+  };
+  const auto [e2, e3] = both("total");
+  const auto [i2, i3] = both("induction");
+  WARN("vp energy change, total energy: OT 2D 64^2 t=1 " << e2 << ", OT 3D 16^3 t=0.5 " << e3
+                                                          << "; induction energy: " << i2 << ", " << i3);
+  // With the total energy Powell's term is the only non-conservative one; with the induction
+  // energy the energy moved at the kicks adds to it (docs/vp.md, "The thermal energy"). Bounds
+  // ~30% over the measured values (1.9 %, 0.84 %; 2.0 %, 1.6 %).
   CHECK(e2 < 0.025);
   CHECK(e3 < 0.011);
+  CHECK(i2 < 0.026);
+  CHECK(i3 < 0.021);
+}
+
+// A uniform periodic line whose field energy is eight times the thermal one (beta 0.13, the
+// state between Brio-Wu's slow shock and its fast rarefaction), perturbed by 2 % in the lattice,
+// the velocity and the pressure. The face solves exchange energy as if the particle's field
+// followed the induction they compute; a field rebuilt from A's kernel gradients does not follow
+// it at the particle scale, and with the total energy the difference becomes a checkerboard in
+// the pressure that grows (docs/vp.md, "The thermal energy"). direct and vp with the induction
+// energy damp it.
+TEST_CASE("a low-beta line keeps its pressure smooth with vp's induction energy", "[regression][vp]") {
+  // mean over neighbours |P_k - (P_k-1 + P_k+1)/2| / mean P, along the line
+  auto checker = [](const Simulation& sim) {
+    const auto ds = sim.export_datasets();
+    const auto& X = test::field(ds, "Coordinates").f;
+    const auto& P = test::field(ds, "Pressure").f;
+    std::vector<std::size_t> o(P.size());
+    std::iota(o.begin(), o.end(), 0);
+    std::sort(o.begin(), o.end(), [&](std::size_t a, std::size_t b) { return X[3 * a] < X[3 * b]; });
+    double s = 0, m = 0;
+    for (std::size_t k = 1; k + 1 < o.size(); ++k) {
+      s += std::fabs(P[o[k]] - 0.5 * (P[o[k - 1]] + P[o[k + 1]]));
+      m += P[o[k]];
+    }
+    return s / m;
+  };
+  auto run = [&](std::vector<std::string> sets) {
+    sets.insert(sets.end(), {"Scene.dimension=1", "Scene.resolution=256", "Scene.perturbation=0.02",
+                             "MHD.B0=[2.55, -3.01, 0]", "TimeIntegration.time_end=0.1", "Snapshots.times=[]"});
+    auto sim = test::quiet_sim("uniform", sets);
+    sim->initialise();
+    const double before = checker(*sim);
+    while (sim->step()) {}
+    return std::make_pair(before, checker(*sim));
+  };
+  const auto [n0, vp] = run({"MHD.scheme=vp"});
+  const auto total = run({"MHD.scheme=vp", "MHD.vp_energy=total"}).second;
+  const auto direct = run({"MHD.scheme=direct"}).second;
+  WARN("low-beta line, pressure checkerboard at t = 0 " << n0 << ", t = 0.1: vp " << vp << ", vp with the total energy "
+                                                        << total << ", direct " << direct);
+  // Measured: 5.2e-3 at the start; 2.1e-4 (vp), 1.2e-4 (direct) and 1.55 (total energy) at t = 0.1.
+  CHECK(vp < 0.1 * n0);
+  CHECK(direct < 0.1 * n0);
+  CHECK(total > 10 * n0);
 }
 
 TEST_CASE("2D and 3D vp agree on a thin periodic 3D slab", "[validation][vp]") {
@@ -290,13 +345,14 @@ TEST_CASE("same-step slopes keep Orszag-Tang conservative and point-symmetric an
 
 // MHD.vp_resistivity (docs/vp.md, "The Orszag-Tang centre"): A_z diffuses only where the sheet
 // switch opens. The Brookshaw sum is antisymmetric in the pair and the switch is per particle,
-// so mass and the point symmetry stay as the scheme keeps them; the field energy it removes
-// stays in E as heat, so the total changes only through the changed flow.
+// so mass and the point symmetry stay as the scheme keeps them; with the total energy
+// (MHD.vp_energy=total) the field energy it removes stays in E as heat, so the total changes
+// only through the changed flow.
 TEST_CASE("the sheet-restricted resistivity removes field energy, conserves, keeps Orszag-Tang point-symmetric",
           "[regression][vp]") {
   const int n = 32;
   auto run = [&](const std::string& alpha) {
-    auto sim = test::quiet_sim("orszag_tang_2d", {"Scene.resolution=32", "MHD.scheme=vp",
+    auto sim = test::quiet_sim("orszag_tang_2d", {"Scene.resolution=32", "MHD.scheme=vp", "MHD.vp_energy=total",
                                                   "TimeIntegration.time_end=0.5", "MHD.vp_resistivity=" + alpha});
     sim->initialise();
     const Totals t0 = sim->totals();

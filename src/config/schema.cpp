@@ -76,6 +76,10 @@ std::vector<ParamSpec> build() {
       text("MHD.vp_smoothing_weights", "volume",
            "weights of the smoothing sum: volume (V_j W_ij) or kernel (W_ij alone, Eq. 20 as printed)",
            {"volume", "kernel"}),
+      text("MHD.vp_energy", "induction",
+           "thermal energy of vp, ep: induction (changes as the face fluxes and the field they induce say) or "
+           "total (E - E_kin - E_mag with the field from A: conservative, the mismatch becomes heat)",
+           {"induction", "total"}),
       flag("MHD.vp_same_step_slopes", "false",
            "reconstruct the smoothed B and its pressure with their own gradients, taken after the smoothing (vp, ep)"),
       real("MHD.vp_resistivity", "0", 0, 10,

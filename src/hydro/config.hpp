@@ -30,6 +30,7 @@ struct PhysicsConfig {
   bool vp_smoothing = true;
   bool vp_volume_weights = true;     // MHD.vp_smoothing_weights: volume (V_j W_ij) or kernel (W_ij)
   bool vp_same_step_slopes = false;  // MHD.vp_same_step_slopes
+  bool vp_induction_energy = true;   // MHD.vp_energy: induction (true) or total
   double vp_resistivity = 0;            // MHD.vp_resistivity: alpha of the sheet-restricted resistivity
   double vp_resistivity_threshold = 2;  // MHD.vp_resistivity_threshold
   double B0[3] = {0, 0, 0};  // mean field kept apart from the periodic potential (vp/ep)

@@ -29,7 +29,9 @@ struct SmoothedPotential : FieldFaces {
   static constexpr int n_aux() {
     return Derived::resistive ? 9 : 8;
   }
-  static constexpr int n_cons = C_MPSI + 1;  // no V B: B follows from the potentials
+  // The V B slots hold the field the face fluxes induce (MHD.vp_energy: induction): B itself
+  // always follows from the potentials.
+  static constexpr int n_cons = N_CONS_MAX;
 
   // (With MHD.vp_resistivity the pairs also read A_z and sum its Laplacian, which the ghost
   // turns into the rate the next drifts apply.)
@@ -67,12 +69,14 @@ struct SmoothedPotential : FieldFaces {
     }
     c[C_ENERGY] += 0.5 * V * b2;
     c[C_MPSI] = 0;
+    for (int d = 0; d < 3; ++d) c[C_VBX + d] = V * ic.B[i][d];  // the induced field starts as B
     Derived::template load_potentials<Dim>(p, ic, i);
   }
 
   // The predicted state's B, until smooth_ghost has the new one, is the last smoothed B advanced
-  // dt since (predicted_field); the specific energy without its magnetic part is stashed so the
-  // pressure can then be redone.
+  // dt since (predicted_field). The pressure takes the magnetic energy of the induced field V B
+  // (MHD.vp_energy: induction) or of B (total); in the second case the specific energy without
+  // its magnetic part is stashed so the pressure can be redone with the smoothed B.
   template <int Dim>
   static double predict_field(Particles& p, const PhysicsConfig& cfg, std::size_t i, const double* up, double V,
                               double dt, double* w) {
@@ -83,8 +87,15 @@ struct SmoothedPotential : FieldFaces {
       v2 += w[W_VX + d] * w[W_VX + d];
     }
     w[W_PSI] = up[C_MPSI] / up[C_MASS];
-    p.aux[i * p.n_aux + AUX_EK] = (up[C_ENERGY] - 0.5 * up[C_MASS] * v2) / up[C_MASS];
-    return 0.5 * V * b2;
+    double em = 0.5 * V * b2;
+    if (cfg.vp_induction_energy) {
+      double vb2 = 0;
+      for (int d = 0; d < 3; ++d) vb2 += up[C_VBX + d] * up[C_VBX + d];
+      em = 0.5 * vb2 / V;
+    }
+    p.aux[i * p.n_aux + AUX_EK] =
+        (up[C_ENERGY] - 0.5 * up[C_MASS] * v2 - (cfg.vp_induction_energy ? em : 0.0)) / up[C_MASS];
+    return em;
   }
 
   // The smoothed B of Eq. 19-20 from a particle's completed sums (B_d without the smoothing).
@@ -229,7 +240,7 @@ struct SmoothedPotential : FieldFaces {
     const double m = w[W_RHO] * p.volume[i];
     const double v2 = w[W_VX] * w[W_VX] + w[W_VY] * w[W_VY] + w[W_VZ] * w[W_VZ];
     const double em = 0.5 * p.volume[i] * b2 / m;
-    const double u = thermal_energy(a[AUX_EK] - em, 0.5 * v2 + em, p.entropy[i], w[W_RHO], cfg);
+    const double u = thermal_energy(a[AUX_EK] - (cfg.vp_induction_energy ? 0.0 : em), 0.5 * v2 + em, p.entropy[i], w[W_RHO], cfg);
     w[W_P] = (cfg.gamma - 1.0) * w[W_RHO] * u;
     if constexpr (Derived::resistive)
       if (cfg.vp_resistivity > 0) {
@@ -267,6 +278,7 @@ struct SmoothedPotential : FieldFaces {
       const double vb = v[0] * B[0] + v[1] * B[1] + v[2] * B[2];
       for (int d = 0; d < 3; ++d) du[C_MOMX + d] -= D * B[d];
       du[C_ENERGY] -= D * vb;
+      for (int d = 0; d < 3; ++d) du[C_VBX + d] -= D * v[d];  // the induced field's, as direct's
     }
     if (cfg.dedner) {
       const double ch = p.ch[i];
@@ -276,9 +288,35 @@ struct SmoothedPotential : FieldFaces {
     }
   }
 
-  // B is what the potentials give: nothing to reset.
+  // MHD.vp_energy: induction. The fluxes moved E as if the particle's field were the one they
+  // induce, V B_ind, so E - E_kin - |V B_ind|^2 / 2V is the thermal energy they imply. The field
+  // is the one A gives instead, and there the two differ most at the particle scale, where a
+  // kernel gradient of A does not see what the face solves see: taken as heat, that difference
+  // drives a checkerboard in the pressure wherever the field energy dwarfs the thermal one
+  // (docs/vp.md, "The thermal energy"). Once the kick completes the state, E is moved to the
+  // field from A at that thermal energy and the induced field restarts from it; the energy
+  // moved is the only non-conservative term this adds.
   template <int Dim>
-  static void reset_field(Particles&, const std::array<double, 3>&, std::size_t) {}
+  static void after_kick(Particles& p, const PhysicsConfig& cfg, std::size_t i) {
+    if (!cfg.vp_induction_energy) return;
+    double* c = &p.cons[i * p.n_cons];
+    const double* B = &p.prim[i * p.n_prim + W_BX];
+    const double V = p.volume[i];
+    double es = 0, ea = 0;
+    for (int d = 0; d < 3; ++d) {
+      es += c[C_VBX + d] * c[C_VBX + d];
+      ea += B[d] * B[d];
+      c[C_VBX + d] = V * B[d];
+    }
+    c[C_ENERGY] += 0.5 * V * ea - 0.5 * es / V;
+  }
+
+  // B is what the potentials give; the induced field starts from it on the kernel volume, so the
+  // first step's pressure is the initial conditions' (reset_initial_energy has E with this B).
+  template <int Dim>
+  static void reset_field(Particles& p, const std::array<double, 3>&, std::size_t i) {
+    for (int d = 0; d < 3; ++d) p.cons[i * p.n_cons + C_VBX + d] = p.volume[i] * p.prim[i * p.n_prim + W_BX + d];
+  }
 
   template <int Dim>
   static void field_at(const Particles& p, const PhysicsConfig&, std::size_t i, double* b) {

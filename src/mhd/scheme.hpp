@@ -44,6 +44,7 @@ concept MhdScheme = requires(Particles& p, const Particles& cp, const PhysicsCon
   S::template gradient_ghost<Dim>(p, cfg, i);
   { S::template predict_field<Dim>(p, cfg, i, q, x, x, w) } -> std::same_as<double>;
   S::template end_flux<Dim>(p, cfg, i, x, w);
+  S::template after_kick<Dim>(p, cfg, i);
   // faces
   S::face_field(q, q, q, q, fs);
   S::template face_normal_field<Dim>(cp, cfg, 0, 1, fs, fs, face);

@@ -94,6 +94,7 @@ struct Integrator {
     }
     for (int d = 0; d < 3; ++d) p.v[d][i] = u[C_MOMX + d] / u[C_MASS];
     p.flags[i] |= 8;
+    if (!initial) S::template after_kick<Dim>(p, cfg, i);
     if (!initial) dual_energy(i);
   }
 

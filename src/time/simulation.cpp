@@ -43,6 +43,7 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.vp_smoothing = prm.get_bool("MHD.vp_smoothing");
   c.vp_volume_weights = prm.get_string("MHD.vp_smoothing_weights") == "volume";
   c.vp_same_step_slopes = prm.get_bool("MHD.vp_same_step_slopes");
+  c.vp_induction_energy = prm.get_string("MHD.vp_energy") == "induction";
   c.vp_resistivity = prm.get_double("MHD.vp_resistivity");
   c.vp_resistivity_threshold = prm.get_double("MHD.vp_resistivity_threshold");
   return c;

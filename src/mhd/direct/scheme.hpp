@@ -129,6 +129,10 @@ struct FieldFaces : NoPasses {
     }
   }
 
+  // The field is what the fluxes made it: nothing to do once a kick completes the state.
+  template <int Dim>
+  static void after_kick(Particles&, const PhysicsConfig&, std::size_t) {}
+
   // L_i of the paper (Sec. 3.1): V, sqrt(2V/pi), (3V/4pi)^(1/3).
   template <int Dim>
   static double effective_size(double V) {

@@ -37,6 +37,8 @@ struct None : NoPasses {
   template <int Dim>
   static void reset_field(Particles&, const std::array<double, 3>&, std::size_t) {}
   template <int Dim>
+  static void after_kick(Particles&, const PhysicsConfig&, std::size_t) {}
+  template <int Dim>
   static void drift(Particles&, const PhysicsConfig&, std::size_t, double) {}
   template <int Dim>
   static void gradient_ghost(Particles&, const PhysicsConfig&, std::size_t) {}
