@@ -105,8 +105,8 @@ std::vector<ParamSpec> build() {
       real("TimeIntegration.time_end", "0.2", 0, 1e30, "end time of the run"),
       real("TimeIntegration.cfl", "0.3", 1e-6, 1, "Courant factor"),
       integer("TimeIntegration.max_steps", "0", 0, 1e12, "0 = unlimited"),
-      flag("TimeIntegration.global_step", "true",
-           "true: every particle on the smallest step (for comparison); false: hierarchical individual steps"),
+      flag("TimeIntegration.global_step", "false",
+           "false: hierarchical individual steps; true: every particle on the smallest step (for comparison)"),
       real("TimeIntegration.dt_min", "1e-12", 0, 1e30, "smallest allowed time step"),
       real("TimeIntegration.dt_max", "1e30", 0, 1e30, "largest allowed time step"),
 
