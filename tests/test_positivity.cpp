@@ -73,16 +73,13 @@ TEST_CASE("vp's strong-field blast stays off the floor and point-symmetric", "[r
   const Outcome total = run("mhd_blast_2d", with({"MHD.scheme=vp", "MHD.vp_energy=total"}), 0.5, 0.75);
   const Outcome total_bare =
       run("mhd_blast_2d", with({"MHD.scheme=vp", "MHD.vp_energy=total", "Hydro.dual_energy=0"}), 0.5, 0.75);
-  WARN("blast 32^2 B0=30 t=0.1: floored max vp " << vp.floored_max << " (switch off " << vp_bare.floored_max
-                                                 << "; total energy " << total.floored_max << ", switch off "
-                                                 << total_bare.floored_max << "), direct " << direct.floored_max
-                                                 << "; switched vp " << vp.switched_max << " (total energy "
-                                                 << total.switched_max << "); symmetry vp " << vp.symmetry
-                                                 << " (switch off " << vp_bare.symmetry << "; total energy "
-                                                 << total.symmetry << ", switch off " << total_bare.symmetry
-                                                 << "), direct " << direct.symmetry << "; energy change vp "
-                                                 << vp.energy_change << " (total energy " << total.energy_change
-                                                 << ")");
+  WARN("blast 32^2 B0=30 t=0.1: floored max vp "
+       << vp.floored_max << " (switch off " << vp_bare.floored_max << "; total energy " << total.floored_max
+       << ", switch off " << total_bare.floored_max << "), direct " << direct.floored_max << "; switched vp "
+       << vp.switched_max << " (total energy " << total.switched_max << "); symmetry vp " << vp.symmetry
+       << " (switch off " << vp_bare.symmetry << "; total energy " << total.symmetry << ", switch off "
+       << total_bare.symmetry << "), direct " << direct.symmetry << "; energy change vp " << vp.energy_change
+       << " (total energy " << total.energy_change << ")");
   // With the paper's total energy and no switch vp ends with hundreds of particles on the floor
   // here (826 before the switch existed) and direct with 34; the switch keeps them off.
   CHECK(total_bare.floored_max > 100);

@@ -72,7 +72,8 @@ void check_cases(const std::vector<Case>& cases) {
 
 TEST_CASE("checksum regression set: 1D", "[regression][checksum]") {
   check_cases({
-      {"sod_1d-none-mfm-global-t1", "sod_1d",
+      {"sod_1d-none-mfm-global-t1",
+       "sod_1d",
        {"Scene.resolution=100", "TimeIntegration.max_steps=60", "TimeIntegration.global_step=true"}},
       {"sod_1d-none-mfv-bins-t2",
        "sod_1d",
@@ -97,11 +98,14 @@ TEST_CASE("checksum regression set: 2D", "[regression][checksum]") {
     return s;
   };
   check_cases({
-      {"orszag_tang_2d-direct-mfm-global-t2", "orszag_tang_2d", with({"MHD.scheme=direct", "Runtime.threads=2", "TimeIntegration.global_step=true"})},
-      {"orszag_tang_2d-cg-mfv-global-t1", "orszag_tang_2d", with({"MHD.scheme=cg", "Hydro.scheme=mfv", "TimeIntegration.global_step=true"})},
+      {"orszag_tang_2d-direct-mfm-global-t2", "orszag_tang_2d",
+       with({"MHD.scheme=direct", "Runtime.threads=2", "TimeIntegration.global_step=true"})},
+      {"orszag_tang_2d-cg-mfv-global-t1", "orszag_tang_2d",
+       with({"MHD.scheme=cg", "Hydro.scheme=mfv", "TimeIntegration.global_step=true"})},
       {"orszag_tang_2d-vp-mfm-bins-t2", "orszag_tang_2d",
        with({"MHD.scheme=vp", "TimeIntegration.global_step=false", "Runtime.threads=2"})},
-      {"orszag_tang_2d-vp-mfv-global-t1", "orszag_tang_2d", with({"MHD.scheme=vp", "Hydro.scheme=mfv", "TimeIntegration.global_step=true"})},
+      {"orszag_tang_2d-vp-mfv-global-t1", "orszag_tang_2d",
+       with({"MHD.scheme=vp", "Hydro.scheme=mfv", "TimeIntegration.global_step=true"})},
       {"orszag_tang_2d-ep-mfm-bins-t1", "orszag_tang_2d", with({"MHD.scheme=ep", "TimeIntegration.global_step=false"})},
       {"sedov_2d-none-mfm-bins-t2",
        "sedov_2d",
@@ -125,7 +129,8 @@ TEST_CASE("checksum regression set: 3D", "[regression][checksum]") {
     return s;
   };
   check_cases({
-      {"orszag_tang_3d-vp-mfm-global-t2", "orszag_tang_3d", with({"MHD.scheme=vp", "Runtime.threads=2", "TimeIntegration.global_step=true"})},
+      {"orszag_tang_3d-vp-mfm-global-t2", "orszag_tang_3d",
+       with({"MHD.scheme=vp", "Runtime.threads=2", "TimeIntegration.global_step=true"})},
       {"orszag_tang_3d-direct-mfv-bins-t1", "orszag_tang_3d",
        with({"MHD.scheme=direct", "Hydro.scheme=mfv", "TimeIntegration.global_step=false"})},
   });

@@ -202,7 +202,7 @@ TEST_CASE("vp runs: Orszag-Tang 2D to t=1 and 3D to t=0.5 with energy bounded", 
   const auto [e2, e3] = both("total");
   const auto [i2, i3] = both("induction");
   WARN("vp energy change, total energy: OT 2D 64^2 t=1 " << e2 << ", OT 3D 16^3 t=0.5 " << e3
-                                                          << "; induction energy: " << i2 << ", " << i3);
+                                                         << "; induction energy: " << i2 << ", " << i3);
   // With the total energy Powell's term is the only non-conservative one; with the induction
   // energy the energy moved at the kicks adds to it (docs/vp.md, "The thermal energy"). Bounds
   // ~30% over the measured values (1.9 %, 0.84 %; 2.0 %, 1.6 %).

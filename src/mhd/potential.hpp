@@ -240,7 +240,8 @@ struct SmoothedPotential : FieldFaces {
     const double m = w[W_RHO] * p.volume[i];
     const double v2 = w[W_VX] * w[W_VX] + w[W_VY] * w[W_VY] + w[W_VZ] * w[W_VZ];
     const double em = 0.5 * p.volume[i] * b2 / m;
-    const double u = thermal_energy(a[AUX_EK] - (cfg.vp_induction_energy ? 0.0 : em), 0.5 * v2 + em, p.entropy[i], w[W_RHO], cfg);
+    const double uE = cfg.vp_induction_energy ? a[AUX_EK] : a[AUX_EK] - em;  // induction: already without it
+    const double u = thermal_energy(uE, 0.5 * v2 + em, p.entropy[i], w[W_RHO], cfg);
     w[W_P] = (cfg.gamma - 1.0) * w[W_RHO] * u;
     if constexpr (Derived::resistive)
       if (cfg.vp_resistivity > 0) {
