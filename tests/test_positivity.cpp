@@ -90,6 +90,7 @@ TEST_CASE("vp's strong-field blast stays off the floor and point-symmetric", "[r
   // fewer particles reach the floor without the switch (measured 124 against 838); with it none.
   CHECK(vp_bare.floored_max < total_bare.floored_max / 4);
   CHECK(vp.floored_max == 0);
+  CHECK(vp.switched_max > 0);  // and it is the switch that keeps them off
   CHECK(vp.floored_max <= direct.floored_max);
   // Symmetric to round-off (measured 4.2e-12, direct 9.7e-13; with the total energy 5.8e-10).
   CHECK(vp.symmetry < 1e-11);

@@ -49,19 +49,24 @@ TEST_CASE("mixed time bins conserve mass momentum and energy to round-off", "[re
     const char* scene;
     const char* hydro;
     const char* mhd;
+    const char* vp_energy;
   };
-  for (const Case& k : {Case{"sedov_2d", "mfm", "none"}, Case{"sedov_2d", "mfv", "none"},
-                        Case{"sedov_2d", "mfm", "direct"}, Case{"sedov_2d", "mfv", "direct"},
-                        Case{"sedov_2d", "mfm", "vp"}, Case{"sedov_2d", "mfv", "vp"}, Case{"sedov_2d", "mfm", "ep"},
-                        Case{"sedov_2d", "mfv", "ep"}}) {
-    // The MHD runs are a magnetised blast; Powell and Dedner are off because their sources are
-    // not conservative by design, and vp and ep keep the total energy of the paper
-    // (MHD.vp_energy=total): the exchanges are what this test checks, and the induction
-    // formulation moves E at each kick on purpose.
+  // The MHD runs are a magnetised blast; Powell and Dedner are off because their sources are
+  // not conservative by design. vp and ep run with the paper's total energy, where every term
+  // left conserves, and with the induction energy (the default), which moves E at each kick on
+  // purpose: there mass and momentum are checked.
+  std::vector<Case> cases{{"sedov_2d", "mfm", "none", "total"},
+                          {"sedov_2d", "mfv", "none", "total"},
+                          {"sedov_2d", "mfm", "direct", "total"},
+                          {"sedov_2d", "mfv", "direct", "total"}};
+  for (const char* mhd : {"vp", "ep"})
+    for (const char* hydro : {"mfm", "mfv"})
+      for (const char* energy : {"total", "induction"}) cases.push_back({"sedov_2d", hydro, mhd, energy});
+  for (const Case& k : cases) {
     auto sim = test::quiet_sim(
         k.scene, {"Scene.resolution=48", std::string("Hydro.scheme=") + k.hydro, std::string("MHD.scheme=") + k.mhd,
                   "TimeIntegration.max_steps=100", "MHD.powell=false", "MHD.dedner=false", "MHD.B0=[0.02, 0.01, 0]",
-                  "MHD.vp_energy=total"});
+                  std::string("MHD.vp_energy=") + k.vp_energy});
     sim->initialise();
     const Totals t0 = sim->totals();
     std::set<int> bins;
@@ -75,14 +80,15 @@ TEST_CASE("mixed time bins conserve mass momentum and energy to round-off", "[re
       pscale += std::fabs(sim->particles().cons[i * sim->particles().n_cons + C_MOMX]);
     const double dm = std::fabs(t1.mass - t0.mass) / t0.mass,
                  de = std::fabs(t1.e_total() - t0.e_total()) / t0.e_total();
-    INFO(k.scene << " " << k.hydro << " " << k.mhd << ": " << bins.size() << " bins occupied, mass " << dm
-                 << ", momentum " << dp / std::max(pscale, 1e-300) << ", energy " << de);
+    INFO(k.scene << " " << k.hydro << " " << k.mhd << " " << k.vp_energy << ": " << bins.size()
+                 << " bins occupied, mass " << dm << ", momentum " << dp / std::max(pscale, 1e-300) << ", energy "
+                 << de);
     CHECK(sim->steps_done() == 100);
     CHECK(bins.size() >= 4);
     // Every exchange is added to one particle and banked by the other: only summation round-off.
     CHECK(dm < 1e-13);
     CHECK(dp < 1e-13 * std::max(pscale, 1.0));
-    CHECK(de < 1e-13);
+    if (std::string(k.vp_energy) == "total") CHECK(de < 1e-13);
   }
 }
 
