@@ -87,12 +87,7 @@ struct SmoothedPotential : FieldFaces {
       v2 += w[W_VX + d] * w[W_VX + d];
     }
     w[W_PSI] = up[C_MPSI] / up[C_MASS];
-    double em = 0.5 * V * b2;
-    if (cfg.vp_induction_energy) {
-      double vb2 = 0;
-      for (int d = 0; d < 3; ++d) vb2 += up[C_VBX + d] * up[C_VBX + d];
-      em = 0.5 * vb2 / V;
-    }
+    const double em = cfg.vp_induction_energy ? field_energy(&up[C_VBX], V) : 0.5 * V * b2;
     p.aux[i * p.n_aux + AUX_EK] =
         (up[C_ENERGY] - 0.5 * up[C_MASS] * v2 - (cfg.vp_induction_energy ? em : 0.0)) / up[C_MASS];
     return em;
@@ -303,13 +298,13 @@ struct SmoothedPotential : FieldFaces {
     double* c = &p.cons[i * p.n_cons];
     const double* B = &p.prim[i * p.n_prim + W_BX];
     const double V = p.volume[i];
-    double es = 0, ea = 0;
+    const double es = field_energy(&c[C_VBX], V);
+    double ea = 0;
     for (int d = 0; d < 3; ++d) {
-      es += c[C_VBX + d] * c[C_VBX + d];
       ea += B[d] * B[d];
       c[C_VBX + d] = V * B[d];
     }
-    c[C_ENERGY] += 0.5 * V * ea - 0.5 * es / V;
+    c[C_ENERGY] += 0.5 * V * ea - es;
   }
 
   // B is what the potentials give; the induced field starts from it on the kernel volume, so the

@@ -129,6 +129,11 @@ struct FieldFaces : NoPasses {
     }
   }
 
+  // The magnetic energy |V B|^2 / 2V of a conserved field V B on volume V.
+  static double field_energy(const double* vb, double V) {
+    return 0.5 * (vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]) / V;
+  }
+
   // The field is what the fluxes made it: nothing to do once a kick completes the state.
   template <int Dim>
   static void after_kick(Particles&, const PhysicsConfig&, std::size_t) {}
@@ -215,9 +220,7 @@ struct Direct : FieldFaces {
   }
   template <int Dim>
   static double magnetic_energy(const Particles& p, const PhysicsConfig&, std::size_t i) {
-    double s = 0;
-    for (int d = 0; d < 3; ++d) s += p.cons[i * p.n_cons + C_VBX + d] * p.cons[i * p.n_cons + C_VBX + d];
-    return 0.5 * s / p.volume[i];
+    return field_energy(&p.cons[i * p.n_cons + C_VBX], p.volume[i]);
   }
   template <int Dim>
   static void export_extra(const Particles&, const PhysicsConfig&, std::vector<io::Dataset>&) {}
