@@ -347,20 +347,22 @@ TEST_CASE("same-step slopes keep Orszag-Tang conservative and point-symmetric an
 // switch opens. The Brookshaw sum is antisymmetric in the pair and the switch is per particle,
 // so mass and the point symmetry stay as the scheme keeps them; with the total energy
 // (MHD.vp_energy=total) the field energy it removes stays in E as heat, so the total changes
-// only through the changed flow.
+// only through the changed flow. The induction energy moves E to A's field after each kick, so
+// there the Ohmic heat V eta J_z^2 has to be put back explicitly: without it the total would fall
+// by 5.8e-3 more than without the resistivity (measured).
 TEST_CASE("the sheet-restricted resistivity removes field energy, conserves, keeps Orszag-Tang point-symmetric",
           "[regression][vp]") {
   const int n = 32;
-  auto run = [&](const std::string& alpha) {
-    auto sim = test::quiet_sim("orszag_tang_2d", {"Scene.resolution=32", "MHD.scheme=vp", "MHD.vp_energy=total",
+  auto run = [&](const std::string& alpha, const std::string& energy) {
+    auto sim = test::quiet_sim("orszag_tang_2d", {"Scene.resolution=32", "MHD.scheme=vp", "MHD.vp_energy=" + energy,
                                                   "TimeIntegration.time_end=0.5", "MHD.vp_resistivity=" + alpha});
     sim->initialise();
     const Totals t0 = sim->totals();
     while (sim->step()) {}
     return std::make_tuple(t0, sim->totals(), density_by_lattice_index(*sim));
   };
-  const auto [a0, e0, rho0] = run("0");
-  const auto [a1, e1, rho1] = run("0.1");
+  const auto [a0, e0, rho0] = run("0", "total");
+  const auto [a1, e1, rho1] = run("0.1", "total");
   const double sym = point_asymmetry(rho1, n);
   const double dmag = 1 - e1.e_mag / e0.e_mag, de = std::fabs(e1.e_total() - e0.e_total()) / e0.e_total();
   WARN("OT 32^2 t = 0.5, alpha 0.1: E_mag " << e1.e_mag << " against " << e0.e_mag << " without (" << 100 * dmag
@@ -369,7 +371,17 @@ TEST_CASE("the sheet-restricted resistivity removes field energy, conserves, kee
   CHECK(sym < 1e-9);
   CHECK(dmag > 0.01);  // measured 2.9 %: the sheets of the vortex lose field
   CHECK(dmag < 0.1);   // and only they: the field elsewhere is kept
-  CHECK(de < 1e-3);    // measured 9e-5: the field's loss is heat
+  CHECK(de < 1e-3);    // measured 1.0e-4: the field's loss is heat
+
+  const auto [b0, f0, rhob0] = run("0", "induction");
+  const auto [b1, f1, rhob1] = run("0.1", "induction");
+  const double de_ind = std::fabs(f1.e_total() - f0.e_total()) / f0.e_total();
+  const double dmag_ind = 1 - f1.e_mag / f0.e_mag;
+  WARN("induction energy: E_mag " << 100 * dmag_ind << " % less; total energy differs by " << de_ind
+                                  << "; point symmetry " << point_asymmetry(rhob1, n));
+  CHECK(point_asymmetry(rhob1, n) < 1e-9);
+  CHECK(dmag_ind > 0.01);  // measured 2.6 %
+  CHECK(de_ind < 2e-3);    // measured 6e-4, against 5.8e-3 with no heat: the heat is the field's loss
 }
 
 TEST_CASE("the sheet-restricted resistivity is refused where it is not defined", "[unit][vp]") {

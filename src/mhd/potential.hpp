@@ -22,12 +22,13 @@ template <class Derived>
 struct SmoothedPotential : FieldFaces {
   // aux layout: B_d (3), smoothing numerator (3), denominator, specific energy without the
   // magnetic part at the predicted state; for a scheme with the sheet-restricted resistivity
-  // (`resistive`), the Laplacian of A_z and then the rate eta lap A_z the next drifts apply.
-  static constexpr int AUX_BD = 0, AUX_NUM = 3, AUX_DEN = 6, AUX_EK = 7, AUX_LAP = 8;
+  // (`resistive`), the Laplacian of A_z and then the rate eta lap A_z the next drifts apply, and
+  // J_z = curl B_d and then the Ohmic heating V eta J_z^2 of the step.
+  static constexpr int AUX_BD = 0, AUX_NUM = 3, AUX_DEN = 6, AUX_EK = 7, AUX_LAP = 8, AUX_OHM = 9;
   static constexpr bool resistive = false;
   template <int Dim>
   static constexpr int n_aux() {
-    return Derived::resistive ? 9 : 8;
+    return Derived::resistive ? 10 : 8;
   }
   // The V B slots hold the field the face fluxes induce (MHD.vp_energy: induction): B itself
   // always follows from the potentials.
@@ -128,7 +129,7 @@ struct SmoothedPotential : FieldFaces {
       a[AUX_NUM + d] = 0;
     }
     a[AUX_DEN] = 0;
-    if constexpr (Derived::resistive) a[AUX_LAP] = 0;
+    if constexpr (Derived::resistive) a[AUX_LAP] = a[AUX_OHM] = 0;
   }
 
   // The smoothing sums of Eq. 19-20: the particle's own term, each neighbour pair, the ghost.
@@ -147,8 +148,8 @@ struct SmoothedPotential : FieldFaces {
     if (pass.id == slope_pass.id) return slope_pair<Dim>(P, i, j, dx, r2, ui, uj);
     Particles& p = P.p;
     const double r = std::sqrt(r2);
-    if (r < p.h[i] && ui) smooth_side(P, i, j, r);
-    if (r < p.h[j] && uj) smooth_side(P, j, i, r);
+    if (r < p.h[i] && ui) smooth_side(P, i, j, r, dx, 1.0);
+    if (r < p.h[j] && uj) smooth_side(P, j, i, r, dx, -1.0);
   }
   // One side of a smoothing pair: k's sums from its neighbour o. With MHD.vp_resistivity the
   // same kernel evaluation's W' also gives Brookshaw's (1985, Proc. Astron. Soc. Aust. 6, 207)
@@ -156,7 +157,7 @@ struct SmoothedPotential : FieldFaces {
   // the continuum and summed in this one pass, where two applications of Eq. 9 would need a
   // second pass over a twice-wider stencil.
   template <class Passes>
-  static inline void smooth_side(Passes& P, int k, int o, double r) {
+  static inline void smooth_side(Passes& P, int k, int o, double r, const double* dx, double sign) {
     Particles& p = P.p;
     double* ak = &p.aux[k * p.n_aux];
     const double* ao = &p.aux[o * p.n_aux];
@@ -170,7 +171,12 @@ struct SmoothedPotential : FieldFaces {
     for (int d = 0; d < 3; ++d) ak[AUX_NUM + d] += w * ao[AUX_BD + d];
     ak[AUX_DEN] += w;
     if constexpr (Derived::resistive)
-      if (lap) ak[AUX_LAP] += 2 * p.volume[o] * (p.extra[k * p.n_extra + 2] - p.extra[o * p.n_extra + 2]) * dW / r;
+      if (lap) {
+        ak[AUX_LAP] += 2 * p.volume[o] * (p.extra[k * p.n_extra + 2] - p.extra[o * p.n_extra + 2]) * dW / r;
+        // and J_z = curl B_d for the Ohmic heat, as SPH takes a curl (x_k - x_o = -sign dx)
+        const double f = -sign * p.volume[o] * dW / r;
+        ak[AUX_OHM] += f * ((ao[AUX_BD + 1] - ak[AUX_BD + 1]) * dx[0] - (ao[AUX_BD] - ak[AUX_BD]) * dx[1]);
+      }
   }
   template <int Dim, class Passes>
   static void pass_ghost(Passes& P, const tasks::Pass& pass, int i) {
@@ -241,7 +247,9 @@ struct SmoothedPotential : FieldFaces {
     if constexpr (Derived::resistive)
       if (cfg.vp_resistivity > 0) {
         const double cf = std::sqrt((cfg.gamma * w[W_P] + b2) / w[W_RHO]);
-        a[AUX_LAP] *= sheet_resistivity<Dim>(p, cfg, i, std::sqrt(b2), cf, a[AUX_LAP]);
+        const double eta = sheet_resistivity<Dim>(p, cfg, i, std::sqrt(b2), cf, a[AUX_LAP]);
+        a[AUX_OHM] = p.volume[i] * eta * a[AUX_OHM] * a[AUX_OHM];
+        a[AUX_LAP] *= eta;
       }
   }
 
@@ -282,6 +290,13 @@ struct SmoothedPotential : FieldFaces {
       if (ch > 0) damp = p.cons[i * p.n_cons + C_MPSI] * cfg.cr * ch / effective_size<Dim>(p.volume[i]) * dt;
       du[C_MPSI] -= D * q[W_RHO] * ch * ch + damp;
     }
+    // Ohmic heating: the total energy keeps the field energy the resistivity removes from A as
+    // heat by itself; the induction energy moves E to A's field after the kick (after_kick), so
+    // the heat, V eta J_z^2, is put back here. J_z is the curl of B_d, not -lap A_z: on OT 32^2
+    // (alpha 0.1, t = 0.5) that heat is 1.1 times the energy the field loses, Brookshaw's
+    // Laplacian's 2.6 times (it sees the particle-scale roughness of A that B does not).
+    if constexpr (Derived::resistive)
+      if (cfg.vp_resistivity > 0 && cfg.vp_induction_energy) du[C_ENERGY] += dt * p.aux[i * p.n_aux + AUX_OHM];
   }
 
   // MHD.vp_energy: induction. The fluxes moved E as if the particle's field were the one they
