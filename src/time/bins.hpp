@@ -98,22 +98,42 @@ struct TimeBins {
     // Positions of cells no task touched this step may lag: a 20% wider reach covers them.
     // Each sweep only lowers bins, so the bins it ends with do not depend on the order the
     // pairs are visited in (nor on which rank visits them).
+    // A source lowers only particles more than 2 bins above its own, so a cell pair is walked
+    // only where the smallest source bin of one cell lies more than 2 below the largest bin of
+    // the other: the pairs skipped are those where lower() would change nothing. (Bins only fall
+    // during a sweep, so the largest bin taken before it bounds them.) In the common step where
+    // the bins of neighbouring cells lie within 2 of each other, nothing is walked at all.
     const PairDriver drv{p, cs, 1.2};
+    std::vector<int> src_min(cs.n_top), bin_max(cs.n_top);
+    auto reaches = [&](int from, int to) { return src_min[from] + 2 < bin_max[to]; };
     for (int sweep = 0; sweep < 2 * Timeline::max_depth; ++sweep) {
-      std::vector<char> cell_src(cs.n_top, 0);
-      bool any = false;
       for (int c = 0; c < cs.n_top; ++c) {
         const Cell& C = cs.cells[c];
-        for (int i = C.first; i < C.first + C.count && !cell_src[c]; ++i) cell_src[c] = src[i];
-        any = any || (cell_src[c] && owned(c));
+        src_min[c] = Timeline::max_depth;
+        bin_max[c] = -1;
+        for (int i = C.first; i < C.first + C.count; ++i) {
+          bin_max[c] = std::max(bin_max[c], p.bin[i]);
+          if (src[i]) src_min[c] = std::min(src_min[c], p.bin[i]);
+        }
+      }
+      std::vector<char> walk_self(cs.n_top, 0), walk_pair(cs.pairs.size(), 0);
+      bool any = false;
+      for (int c = 0; c < cs.n_top; ++c) {
+        walk_self[c] = owned(c) && reaches(c, c);
+        any = any || walk_self[c];
+      }
+      for (std::size_t k = 0; k < cs.pairs.size(); ++k) {
+        const CellPair& pr = cs.pairs[k];
+        walk_pair[k] = (owned(pr.ci) || owned(pr.cj)) && (reaches(pr.ci, pr.cj) || reaches(pr.cj, pr.ci));
+        any = any || walk_pair[k];
       }
       if (!any_all(any)) break;
       std::fill(next.begin(), next.end(), 0);
       const FlagMask from{src.data()};
       for (int c = 0; c < cs.n_top; ++c)
-        if (cell_src[c] && owned(c)) drv.self_task<Dim>(c, from, visit);
-      for (const auto& pr : cs.pairs)
-        if ((cell_src[pr.ci] || cell_src[pr.cj]) && (owned(pr.ci) || owned(pr.cj))) drv.pair_task<Dim>(pr, from, visit);
+        if (walk_self[c]) drv.self_task<Dim>(c, from, visit);
+      for (std::size_t k = 0; k < cs.pairs.size(); ++k)
+        if (walk_pair[k]) drv.pair_task<Dim>(cs.pairs[k], from, visit);
       src.swap(next);
       sync(&src);
     }
