@@ -92,8 +92,10 @@ TEST_CASE("vp's strong-field blast stays off the floor and point-symmetric", "[r
   CHECK(vp.floored_max == 0);
   CHECK(vp.switched_max > 0);  // and it is the switch that keeps them off
   CHECK(vp.floored_max <= direct.floored_max);
-  // Symmetric to round-off (measured 4.2e-12, direct 9.7e-13; with the total energy 5.8e-10).
+  // Symmetric to round-off, to direct's level (measured 4.8e-13, direct 3.2e-13; with the total
+  // energy 5.2e-11); stored from the box's corner the positions gave 4.2e-12 and 9.7e-13.
   CHECK(vp.symmetry < 1e-11);
+  CHECK(vp.symmetry < 3 * direct.symmetry);
   CHECK(total.symmetry < 1e-9);
   // The energy moved at the kicks stays below a percent (measured 8.9e-5; the total energy with
   // the switch 2.0e-3, where E is left as the fluxes made it).

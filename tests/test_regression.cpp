@@ -135,3 +135,52 @@ TEST_CASE("checksum regression set: 3D", "[regression][checksum]") {
        with({"MHD.scheme=direct", "Hydro.scheme=mfv", "TimeIntegration.global_step=false"})},
   });
 }
+
+// Box::lo: a run keeps positions about the box centre so that the point reflection x -> -x is
+// exact in floating point; what it writes stays in the box's own [0, L).
+TEST_CASE("positions are kept about the box centre, written in [0, L), and Orszag-Tang starts mirror-exact",
+          "[regression][symmetry]") {
+  auto sim = test::quiet_sim("orszag_tang_2d", {"Scene.resolution=16", "MHD.scheme=vp"});
+  const Particles& p = sim->particles();
+  const Box& box = sim->box();
+  REQUIRE(box.lo[0] == -0.5);
+  REQUIRE(box.lo[1] == -0.5);
+  std::map<std::pair<double, double>, std::size_t> at;
+  for (std::size_t i = 0; i < p.n; ++i) {
+    CHECK((p.x[0][i] >= -0.5 && p.x[0][i] < 0.5 && p.x[1][i] >= -0.5 && p.x[1][i] < 0.5));
+    at[{p.x[0][i], p.x[1][i]}] = i;
+  }
+  // The mirror of every particle is a particle, with the mirrored velocity and the same A_z to
+  // the last bit (the scene's fields are odd and even in x - 1/2).
+  long unmatched = 0, differ = 0;
+  for (std::size_t i = 0; i < p.n; ++i) {
+    const auto m = at.find({-p.x[0][i], -p.x[1][i]});
+    if (m == at.end()) {
+      ++unmatched;
+      continue;
+    }
+    const std::size_t j = m->second;
+    differ +=
+        p.v[0][j] != -p.v[0][i] || p.v[1][j] != -p.v[1][i] || p.extra[j * p.n_extra + 2] != p.extra[i * p.n_extra + 2];
+  }
+  CHECK(unmatched == 0);
+  CHECK(differ == 0);
+  // The wrap maps mirrors onto mirrors, on both sides of each edge.
+  for (double x : {0.3, 0.5, 0.5 + 1e-17, 0.75, 1.25, 0.4999999999999999, -0.2}) {
+    double a = x, b = -x;
+    wrap_position(a, 1.0, -0.5);
+    wrap_position(b, 1.0, -0.5);
+    INFO("x = " << x);
+    CHECK((a >= -0.5 && a < 0.5));
+    if (a != -0.5 && b != -0.5) CHECK(b == -a);  // -0.5 is in the box, +0.5 is not
+  }
+  // Snapshots add L/2 back: the lattice's cell centres, in [0, 1).
+  const std::vector<io::Dataset> ds = sim->export_datasets();
+  const io::Dataset& X = test::field(ds, "Coordinates");
+  for (std::size_t i = 0; i < p.n; ++i) {
+    CHECK(X.f[3 * i] == p.x[0][i] + 0.5);
+    CHECK(X.f[3 * i + 1] == p.x[1][i] + 0.5);
+  }
+  CHECK(*std::min_element(X.f.begin(), X.f.end()) >= 0.0);
+  CHECK(*std::max_element(X.f.begin(), X.f.end()) < 1.0);
+}

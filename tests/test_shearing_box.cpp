@@ -175,7 +175,7 @@ namespace {
 double row_deviation(const Simulation& sim, int n) {
   const Particles& p = sim.particles();
   std::vector<double> sum(n, 0.0), cnt(n, 0.0);
-  auto row = [&](std::size_t i) { return static_cast<int>(std::lround(p.x[1][i] * n - 0.5)) % n; };
+  auto row = [&](std::size_t i) { return static_cast<int>(std::lround((p.x[1][i] - sim.box().lo[1]) * n - 0.5)) % n; };
   double bmax = 0;
   for (std::size_t i = 0; i < p.n; ++i) {
     const double bz = p.prim[i * p.n_prim + W_BZ];

@@ -33,10 +33,12 @@ inline int periodic_image(int q, int n, double L, double& shift) {
   return q;
 }
 
-// The one place positions are brought back into [0, L): after the drift of a rebuild and for output.
-inline void wrap_position(double& x, double L) {
-  x -= L * std::floor(x / L);
-  if (x >= L) x -= L;
+// The one place positions are brought back into [lo, lo + L): after the drift of a rebuild and
+// for output. With lo = -L/2 a position and its reflection -x wrap to reflections.
+inline void wrap_position(double& x, double L, double lo) {
+  x -= L * std::floor((x - lo) / L);
+  if (x >= lo + L) x -= L;
+  if (x < lo) x += L;
 }
 
 }  // namespace vpmhd

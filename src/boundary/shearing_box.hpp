@@ -24,10 +24,11 @@ enum class ShearGauge { periodic, paper };
 struct ShearingBox {
   bool on = false;
   double q = 1.5, omega = 1.0;
-  double Lx = 1.0;  // radial side; x is measured from the box centre
+  double Lx = 1.0;    // radial side; x is measured from the box centre
+  double x_lo = 0.0;  // the radial lower edge in particle coordinates (Box::lo)
   ShearGauge gauge = ShearGauge::periodic;
 
-  double x_of(double x_box) const { return x_box - 0.5 * Lx; }
+  double x_of(double x_box) const { return x_box - (x_lo + 0.5 * Lx); }
   double shear_rate() const { return q * omega; }
 };
 
@@ -61,11 +62,11 @@ inline void shear_source(const ShearingBox& sb, const Particles& p, std::size_t 
   du[C_ENERGY] += dt * m * 2 * sb.shear_rate() * O * x * w[W_VX];
 }
 
-// Wrap a particle's radial position into [0, L_x); a crossing re-expresses its state in the
+// Wrap a particle's radial position into the box; a crossing re-expresses its state in the
 // frame of the side it enters, and, in the paper's gauge, flips the in-plane potentials.
 inline void shear_wrap(const ShearingBox& sb, Particles& p, std::size_t i) {
   const double x0 = p.x[0][i];
-  wrap_position(p.x[0][i], sb.Lx);
+  wrap_position(p.x[0][i], sb.Lx, sb.x_lo);
   const double shift = p.x[0][i] - x0;
   if (shift == 0) return;
   const double dv[3] = {0, 0, -sb.shear_rate() * shift};

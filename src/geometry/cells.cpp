@@ -85,6 +85,7 @@ void choose_grid(Cells& cs, const Box& box, std::size_t n, double reach, int tar
     cs.width[d] = box.L[d] / cs.n[d];
   }
   cs.n_top = cs.n[0] * cs.n[1] * cs.n[2];
+  cs.lo = box.lo;
 }
 
 // Counting sort into top cells, then the tree of each; returns the permutation it implies.
@@ -112,7 +113,7 @@ std::vector<std::uint32_t> sort_into_cells(Cells& cs, const Particles& p, int di
     std::array<int, 3> ijk{c % cs.n[0], (c / cs.n[0]) % cs.n[1], c / (cs.n[0] * cs.n[1])};
     std::array<double, 3> lo{}, hi{};
     for (int d = 0; d < 3; ++d) {
-      lo[d] = ijk[d] * cs.width[d];
+      lo[d] = cs.lo[d] + ijk[d] * cs.width[d];
       hi[d] = lo[d] + cs.width[d];
     }
     split_recursive(cs, c, p, order, lo, hi, dim, split_size);
@@ -158,7 +159,7 @@ void build_pairs(Cells& cs, const Box& box) {
 int top_cell_of(const Cells& cs, const Particles& p, std::size_t i, int dim) {
   std::array<int, 3> c{0, 0, 0};
   for (int d = 0; d < dim; ++d) {
-    const int k = static_cast<int>(std::floor(p.x[d][i] / cs.width[d]));
+    const int k = static_cast<int>(std::floor((p.x[d][i] - cs.lo[d]) / cs.width[d]));
     c[d] = std::clamp(k, 0, cs.n[d] - 1);
   }
   return cs.top_index(c);

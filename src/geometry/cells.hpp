@@ -16,6 +16,12 @@ namespace vpmhd {
 struct Box {
   std::array<double, 3> L{1, 1, 1};
   int dim = 3;
+  // The lower corner in particle coordinates. A run stores positions about the box centre
+  // (lo = -L/2, centre_box in time/startup.hpp): both halves then have the same spacing of
+  // representable numbers, so the reflection x -> -x through the centre is exact in floating
+  // point and a symmetric problem stays symmetric up to the order of its sums. Snapshots, ICs and
+  // the user see [0, L).
+  std::array<double, 3> lo{0, 0, 0};
   ShearingBox shear;  // off unless the scene is a shearing box
 };
 
@@ -42,6 +48,7 @@ struct CellPair {
 struct Cells {
   std::array<int, 3> n{1, 1, 1};  // top cells per dimension
   std::array<double, 3> width{1, 1, 1};
+  std::array<double, 3> lo{0, 0, 0};  // the box's lower corner (Box::lo)
   int n_top = 0;
   std::vector<Cell> cells;  // top cells first, then all sub-cells
   std::vector<CellPair> pairs;

@@ -35,6 +35,7 @@ struct PhysicsConfig {
   double vp_resistivity_threshold = 2;  // MHD.vp_resistivity_threshold
   double B0[3] = {0, 0, 0};  // mean field kept apart from the periodic potential (vp/ep)
   ShearingBox shear;         // the scene's shearing box, off elsewhere
+  double box_lo[3] = {0, 0, 0};  // Box::lo, for what is written in the box's own coordinates
 };
 
 }  // namespace vpmhd

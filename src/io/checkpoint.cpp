@@ -23,7 +23,7 @@ using ckpt::Reader;
 using ckpt::Writer;
 
 constexpr const char* kind_text = "vpmhd checkpoint";
-constexpr int format_version = 1;
+constexpr int format_version = 2;        // 2: positions about the box centre (Box::lo)
 constexpr char grid_separator = '\x1e';  // ASCII record separator: never inside XDMF's XML
 
 [[noreturn]] void mismatch(const std::string& path, const std::string& what) {

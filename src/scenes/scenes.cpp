@@ -169,10 +169,13 @@ InitialConditions orszag_tang_2d(const config::Params& prm) {
   const int n = static_cast<int>(prm.get_int("Scene.resolution"));
   const double rho = 25.0 / (36.0 * pi), P = 5.0 / (12.0 * pi), b0 = 1.0 / std::sqrt(4.0 * pi);
   const double m = rho / (static_cast<double>(n) * n);
+  // The fields are evaluated at c = x - 1/2, where sin and cos are exactly odd and even, so that
+  // the initial state is point-symmetric about the centre to the last bit (Box::lo).
   lattice(2, {n, n, 1}, {0, 0, 0}, {1, 1, 1}, [&](const std::array<double, 3>& x) {
-    const double Az = (2.0 * std::cos(2 * pi * x[1]) + std::cos(4 * pi * x[0])) / (8.0 * std::pow(pi, 1.5));
-    ic.add(x, m, rho, P, {-std::sin(2 * pi * x[1]), std::sin(2 * pi * x[0]), 0},
-           {-b0 * std::sin(2 * pi * x[1]), b0 * std::sin(4 * pi * x[0]), 0}, {0, 0, Az});
+    const double cx = x[0] - 0.5, cy = x[1] - 0.5;
+    const double Az = (std::cos(4 * pi * cx) - 2.0 * std::cos(2 * pi * cy)) / (8.0 * std::pow(pi, 1.5));
+    ic.add(x, m, rho, P, {std::sin(2 * pi * cy), -std::sin(2 * pi * cx), 0},
+           {b0 * std::sin(2 * pi * cy), b0 * std::sin(4 * pi * cx), 0}, {0, 0, Az});
   });
   return ic;
 }

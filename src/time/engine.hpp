@@ -248,12 +248,12 @@ class Engine final : public Simulation {
       throw config::ParamError(path + ": written by " + std::to_string(parts) + " rank" + (parts > 1 ? "s" : "") +
                                "; restart it on as many (mpirun -np " + std::to_string(parts) + ")");
     io::read_checkpoint(Decomposition::part(path, ranks_.rank()), st_, cells_);
+    if (cfg_.shear.on) cfg_.shear.Lx = st_.box.shear.Lx = st_.box.L[0];
+    centre_box(st_.box, cfg_);
+    cells_.lo = st_.box.lo;
     if (ranks_.on()) ranks_.adopt(cells_, st_.steps);
     for (int d = 0; d < 3; ++d) cfg_.B0[d] = st_.B0[d];
-    if (cfg_.shear.on) {
-      cfg_.shear.Lx = st_.box.shear.Lx = st_.box.L[0];
-      shear_images(cells_, cfg_.shear);
-    }
+    if (cfg_.shear.on) shear_images(cells_, cfg_.shear);
     graph_ = tasks::step_graph(cells_, S::passes(cfg_), {}, ranks_.own(), ranks_.dests());
     eos_ = end_of_step();
     ic_ = StartupFields{};
@@ -328,7 +328,7 @@ class Engine final : public Simulation {
     auto settle = [&](std::size_t i) {
       I.drift(i, now, st_.timeline.tick_size());
       if (cfg_.shear.on) shear_wrap(cfg_.shear, p, i);
-      for (int d = 0; d < Dim; ++d) wrap_position(p.x[d][i], st_.box.L[d]);
+      for (int d = 0; d < Dim; ++d) wrap_position(p.x[d][i], st_.box.L[d], st_.box.lo[d]);
     };
     // This rank's particles only: the halo copies are replaced by their owners' after the
     // rebuild. With one rank, or before the first distribution, there is no halo (and, at

@@ -44,7 +44,10 @@ std::vector<io::Dataset> export_datasets(const Particles& p, const Box& box, con
     double v2 = 0;
     for (int d = 0; d < 3; ++d) {
       double x = d < Dim ? p.x[d][i] : 0.0;
-      if (d < Dim) wrap_position(x, box.L[d]);
+      if (d < Dim) {
+        wrap_position(x, box.L[d], box.lo[d]);
+        x -= box.lo[d];
+      }
       X.f[3 * i + d] = x;
       V.f[3 * i + d] = c[C_MOMX + d] / m;
       v2 += V.f[3 * i + d] * V.f[3 * i + d];

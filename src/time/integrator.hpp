@@ -88,7 +88,7 @@ struct Integrator {
     for (int k = 0; k < nc; ++k) finite = finite && std::isfinite(u[k]);
     if (!finite || !(u[C_MASS] > 0)) {
       std::string at;
-      for (int d = 0; d < Dim; ++d) at += (d ? ", " : "") + std::to_string(p.x[d][i]);
+      for (int d = 0; d < Dim; ++d) at += (d ? ", " : "") + std::to_string(p.x[d][i] - cfg.box_lo[d]);
       throw std::runtime_error("particle " + std::to_string(p.id[i]) + " at (" + at + ") " +
                                (finite ? "lost all its mass (MFV)" : "has a non-finite state") + " after its kick");
     }

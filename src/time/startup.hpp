@@ -24,9 +24,17 @@ struct StartupFields {
   std::vector<std::array<double, 3>> B;
 };
 
+// Positions about the box centre (Box::lo); the shearing box's radial origin and the exports follow.
+inline void centre_box(Box& box, PhysicsConfig& cfg) {
+  for (int d = 0; d < 3; ++d) cfg.box_lo[d] = box.lo[d] = d < box.dim ? -0.5 * box.L[d] : 0.0;
+  box.shear.x_lo = cfg.shear.x_lo = box.lo[0];
+}
+
 template <int Dim, class S>
 StartupFields load_initial_conditions(RunState& st, PhysicsConfig& cfg, const InitialConditions& ic) {
   st.box = ic.box;
+  cfg.shear = ic.box.shear;
+  centre_box(st.box, cfg);
   Particles& p = st.p;
   const std::size_t n = ic.size();
   p.n_cons = S::n_cons;
@@ -39,7 +47,7 @@ StartupFields load_initial_conditions(RunState& st, PhysicsConfig& cfg, const In
   const double gamma = cfg.gamma;
   for (std::size_t i = 0; i < n; ++i) {
     for (int d = 0; d < 3; ++d) {
-      p.x[d][i] = d < Dim ? ic.x[i][d] : 0.0;
+      p.x[d][i] = d < Dim ? ic.x[i][d] + st.box.lo[d] : 0.0;
       p.v[d][i] = d < Dim || S::has_B || ic.box.shear.on ? ic.v[i][d] : 0.0;  // the shear is azimuthal
     }
     const double m = ic.m[i], rho = ic.rho[i];
@@ -62,7 +70,6 @@ StartupFields load_initial_conditions(RunState& st, PhysicsConfig& cfg, const In
     S::template load<Dim>(p, cfg, ic, i, V);
   }
   for (int d = 0; d < 3; ++d) cfg.B0[d] = st.B0[d] = ic.B0[d];
-  cfg.shear = ic.box.shear;
   return su;
 }
 

@@ -47,11 +47,11 @@ struct EP : SmoothedPotential<EP> {
   }
 
   template <int Dim>
-  static void export_extra(const Particles& p, const PhysicsConfig&, std::vector<io::Dataset>& out) {
+  static void export_extra(const Particles& p, const PhysicsConfig& cfg, std::vector<io::Dataset>& out) {
     io::Dataset E{"EulerPotentials", p.n, 2, std::vector<double>(2 * p.n, 0.0), {}};
     for (std::size_t i = 0; i < p.n; ++i) {
       E.f[2 * i] = p.extra[i * p.n_extra];
-      E.f[2 * i + 1] = p.extra[i * p.n_extra + 1] + (Dim > 2 ? p.x[2][i] : 0.0);
+      E.f[2 * i + 1] = p.extra[i * p.n_extra + 1] + (Dim > 2 ? p.x[2][i] - cfg.box_lo[2] : 0.0);
     }
     out.push_back(std::move(E));
   }

@@ -114,7 +114,8 @@ struct VP : SmoothedPotential<VP> {
       double* a = &A.f[3 * i];
       // The mean field's potential in the gauge the dimension allows: A0_z = B0x y - B0y x
       // (in-plane field), A0 = (0, B0z x, -B0y x) in 1D and, in 3D, A0 = B0 x x / 2.
-      const double x = p.x[0][i], y = Dim > 1 ? p.x[1][i] : 0.0, z = Dim > 2 ? p.x[2][i] : 0.0;
+      const double* lo = cfg.box_lo;  // in the box coordinates of the snapshot
+      const double x = p.x[0][i] - lo[0], y = Dim > 1 ? p.x[1][i] - lo[1] : 0.0, z = Dim > 2 ? p.x[2][i] - lo[2] : 0.0;
       if constexpr (Dim == 1) {
         a[1] = e[0] + cfg.B0[2] * x;
         a[2] = e[1] - cfg.B0[1] * x;
