@@ -47,6 +47,7 @@ std::vector<io::Dataset> export_datasets(const Particles& p, const Box& box, con
       if (d < Dim) {
         wrap_position(x, box.L[d], box.lo[d]);
         x -= box.lo[d];
+        if (x >= box.L[d]) x = 0;  // just below lo + L can round up to L itself
       }
       X.f[3 * i + d] = x;
       V.f[3 * i + d] = c[C_MOMX + d] / m;
