@@ -138,7 +138,7 @@ TEST_CASE("checksum regression set: 3D", "[regression][checksum]") {
 
 // Box::lo: a run keeps positions about the box centre so that the point reflection x -> -x is
 // exact in floating point; what it writes stays in the box's own [0, L).
-TEST_CASE("positions are kept about the box centre, written in [0, L), and Orszag-Tang starts mirror-exact",
+TEST_CASE("positions are kept about the box centre and written from its corner: Orszag-Tang starts mirror-exact",
           "[regression][symmetry]") {
   auto sim = test::quiet_sim("orszag_tang_2d", {"Scene.resolution=16", "MHD.scheme=vp"});
   const Particles& p = sim->particles();
