@@ -109,7 +109,13 @@ std::unique_ptr<Simulation> make_restarted_simulation(const std::string& checkpo
   ic.box.shear = scene_shearing_box(prm);
   ic.time = info.t_begin;
   auto sim = make_engine(prm, std::move(ic), opts, info.mhd_scheme);
-  sim->restore(checkpoint, info);
+  // A checkpoint this build cannot continue (arrays of other widths, a part missing) is bad
+  // input, as a damaged one is: exit 2, before anything is written.
+  try {
+    sim->restore(checkpoint, info);
+  } catch (const config::ParamError&) { throw; } catch (const std::runtime_error& e) {
+    throw config::ParamError(e.what());
+  }
   return sim;
 }
 
