@@ -113,9 +113,7 @@ std::unique_ptr<Simulation> make_restarted_simulation(const std::string& checkpo
   // input, as a damaged one is: exit 2, before anything is written.
   try {
     sim->restore(checkpoint, info);
-  } catch (const config::ParamError&) { throw; } catch (const std::runtime_error& e) {
-    throw config::ParamError(e.what());
-  }
+  } catch (const std::runtime_error& e) { throw config::ParamError(e.what()); }
   return sim;
 }
 
