@@ -6,7 +6,10 @@
 
 #include <sstream>
 
+#include "config/params.hpp"
 #include "harness.hpp"
+#include "hydro/config.hpp"
+#include "hydro/face.hpp"
 #include "reference/exact_euler.hpp"
 #include "time/simulation.hpp"
 
@@ -129,4 +132,39 @@ TEST_CASE("bad parameters exit with status 2 and name the key", "[unit][cli]") {
   std::ostringstream out, err;
   CHECK(app::main_with_args({"run", (dir.path / "missing.yml").string()}, out, err) == 2);
   CHECK_THAT(err.str(), Catch::Contains("missing.yml"));
+}
+
+// GIZMO's limiter constants (Hopkins 2015, Sec. 2.4; its MHD code's a_limiter = 0.25 and
+// fac_meddev = 0.375) are the defaults in 2D and 3D, where 1D keeps beta = 1; vp and ep keep B's
+// reach at 1 (docs/accuracy.md, "The slope limiters against GIZMO's figures"). The expected
+// values are the limiter's formula evaluated by hand.
+TEST_CASE("the slope limiters take GIZMO's constants by default and B's reach from the scheme", "[unit][hydro]") {
+  auto cfg = [](std::vector<std::string> sets) { return physics_from_params(config::Params::load("", sets), 2); };
+  const PhysicsConfig d = cfg({});
+  CHECK(d.beta == 2.0);
+  CHECK(physics_from_params(config::Params::load("", {}), 3).beta == 2.0);
+  CHECK(physics_from_params(config::Params::load("", {}), 1).beta == 1.0);
+  CHECK(physics_from_params(config::Params::load("", {"Hydro.slope_limiter_beta=2"}), 1).beta == 2.0);
+  CHECK(d.pairwise_midpoint == 0.375);
+  CHECK(cfg({"MHD.scheme=direct"}).beta_B == 2.0);
+  CHECK(cfg({"MHD.scheme=cg"}).beta_B == 2.0);
+  CHECK(cfg({"MHD.scheme=vp"}).beta_B == 1.0);
+  CHECK(cfg({"MHD.scheme=ep"}).beta_B == 1.0);
+  CHECK(cfg({"MHD.scheme=vp", "Hydro.slope_limiter_beta=0.5"}).beta_B == 0.5);
+  CHECK(cfg({"MHD.scheme=vp", "Hydro.slope_limiter_beta=0"}).beta_B == 0.0);
+  CHECK(cfg({"MHD.scheme=vp", "MHD.field_slope_limiter_beta=2"}).beta_B == 2.0);
+  CHECK(cfg({"MHD.scheme=direct", "MHD.field_slope_limiter_beta=0.25"}).beta_B == 0.25);
+
+  // qi = 1, qj = 2: i's face value may pass the mean 1.5 by 0.375 of the jump, and undershoot
+  // qmin by at most half of it; j's side mirrors that.
+  const double m = 0.375;
+  CHECK(pairwise_limit(3.0, 1.0, 2.0, false, m) == Approx(1.875).epsilon(1e-15));
+  CHECK(pairwise_limit(1.7, 1.0, 2.0, false, m) == 1.7);
+  CHECK(pairwise_limit(-5.0, 1.0, 2.0, false, m) == Approx(0.5).epsilon(1e-15));
+  CHECK(pairwise_limit(0.0, 2.0, 1.0, false, m) == Approx(1.125).epsilon(1e-15));
+  CHECK(pairwise_limit(9.0, 2.0, 1.0, false, m) == Approx(2.5).epsilon(1e-15));
+  CHECK(pairwise_limit(3.0, 1.0, 2.0, false, 0.25) == Approx(1.75).epsilon(1e-15));
+  // A positive quantity keeps its sign: the floor becomes qmin^2 / (qmin + dq/2) = 0.01 / 0.55.
+  CHECK(pairwise_limit(-1.0, 0.1, 1.0, true, m) == Approx(0.01 / 0.55).epsilon(1e-14));
+  CHECK(pairwise_limit(-1.0, 0.1, 1.0, false, m) == Approx(0.1 - 0.45).epsilon(1e-14));
 }

@@ -51,8 +51,13 @@ std::vector<ParamSpec> build() {
       // Hydro
       text("Hydro.scheme", "mfm", "meshless finite mass or finite volume", {"mfm", "mfv"}),
       real("Hydro.gamma", "1.6666666666666667", 1.0001, 10, "adiabatic index"),
-      real("Hydro.slope_limiter_beta", "1.0", 0, 2, "gradient slope-limiter parameter beta"),
+      real("Hydro.slope_limiter_beta", "-1", -1, 2,
+           "per-particle slope limiter: how far (x 1/2 the neighbour reach) a slope may run before it is cut to the "
+           "neighbours' extrema (0: off; -1: 1 in 1D, 2 in 2D and 3D, where 2 is GIZMO's a_limiter = 0.25)"),
       flag("Hydro.pairwise_limiter", "true", "apply the pairwise limiter to reconstructed face states"),
+      real("Hydro.pairwise_limiter_midpoint", "0.375", 0, 0.5,
+           "pairwise limiter: how far past the pair's mean a face value may lie, in units of the pair's jump (GIZMO's "
+           "0.375)"),
       flag("Hydro.riemann_first_order_retry", "true",
            "retry a failed Riemann solve with first-order (unreconstructed) states"),
       real("Hydro.u_floor", "1e-12", 0, 1e10, "floor on the specific internal energy"),
@@ -66,6 +71,9 @@ std::vector<ParamSpec> build() {
 
       // MHD
       text("MHD.scheme", "none", "magnetic field treatment", {"none", "direct", "cg", "vp", "ep"}),
+      real("MHD.field_slope_limiter_beta", "-1", -1, 2,
+           "Hydro.slope_limiter_beta for the reconstructed B; -1: the scheme's own (vp, ep: at most 1; direct, cg: "
+           "Hydro.slope_limiter_beta)"),
       flag("MHD.powell", "true", "Powell 8-wave source terms"),
       flag("MHD.dedner", "true", "Dedner divergence cleaning"),
       real("MHD.dedner_ch_factor", "0.5", 0, 10, "c_h = factor * max signal speed"),
@@ -135,7 +143,8 @@ std::vector<ParamSpec> build() {
       integer("Runtime.task_size", "256", 1, 1e7, "target particles per top-level cell"),
       flag("Runtime.serial", "false", "run tasks one after another in a fixed order, for debugging"),
       real("Runtime.rebalance_threshold", "0.1", 0, 1e9,
-           "with ranks: repartition (METIS on measured task costs) when the slowest rank's work exceeds the mean by this"),
+           "with ranks: repartition (METIS on measured task costs) when the slowest rank's work exceeds the mean by "
+           "this"),
       integer("Runtime.rebalance_every", "100", 1, 1e12, "with ranks: steps between imbalance checks"),
       real("Runtime.progress_seconds", "10", 0, 1e9, "wall seconds between progress lines; 0 = every step"),
       real("Runtime.max_memory", "0", 0, 1e9,

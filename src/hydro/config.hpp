@@ -3,6 +3,9 @@
 #include "kernels/kernels.hpp"
 
 namespace vpmhd {
+namespace config {
+class Params;
+}
 
 // Physics settings resolved once from the parameter file; read-only inside the pair loops.
 struct PhysicsConfig {
@@ -14,7 +17,9 @@ struct PhysicsConfig {
   int h_max_iter = 50;
   double cond_max = 1000;  // E's condition number above which the face falls back to SPH-like
   double beta = 1.0;       // per-particle slope limiter
+  double beta_B = 1.0;     // the same for B (MHD.field_slope_limiter_beta, resolved per scheme)
   bool pairwise_limiter = true;
+  double pairwise_midpoint = 0.25;  // Hydro.pairwise_limiter_midpoint: psi2, the reach past the pair's mean
   bool first_order_retry = true;
   double u_floor = 1e-12;
   double dual_energy = 0;  // Hydro.dual_energy: the thermal fraction below which u comes from the entropy
@@ -37,5 +42,8 @@ struct PhysicsConfig {
   ShearingBox shear;         // the scene's shearing box, off elsewhere
   double box_lo[3] = {0, 0, 0};  // Box::lo, for what is written in the box's own coordinates
 };
+
+// Resolved once at start-up (src/time/simulation.cpp); dim picks the default neighbour number.
+PhysicsConfig physics_from_params(const config::Params& prm, int dim);
 
 }  // namespace vpmhd

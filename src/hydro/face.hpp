@@ -31,9 +31,9 @@ struct FaceFlux {
 
 // GIZMO's pairwise limiter: keep the face value between the two particle values, allowing a
 // bounded overshoot, and never let a positive quantity change sign.
-[[gnu::always_inline]] inline double pairwise_limit(double q_rec, double qi, double qj, bool positive) {
+[[gnu::always_inline]] inline double pairwise_limit(double q_rec, double qi, double qj, bool positive, double psi2) {
   if (qi == qj) return qi;
-  constexpr double psi1 = 0.5, psi2 = 0.25;
+  constexpr double psi1 = 0.5;
   const double dq = std::fabs(qi - qj);
   const double qmin = std::min(qi, qj), qmax = std::max(qi, qj);
   const double qbar = 0.5 * (qi + qj);
@@ -134,8 +134,8 @@ inline bool face_flux(const Particles& p, const PhysicsConfig& cfg, int i, int j
   if (cfg.pairwise_limiter) {
     for (int f = 0; f < np; ++f) {
       const bool pos = (f == W_RHO || f == W_P);
-      wL[f] = pairwise_limit(wL[f], qi[f], qj[f], pos);
-      wR[f] = pairwise_limit(wR[f], qj[f], qi[f], pos);
+      wL[f] = pairwise_limit(wL[f], qi[f], qj[f], pos, cfg.pairwise_midpoint);
+      wR[f] = pairwise_limit(wR[f], qj[f], qi[f], pos, cfg.pairwise_midpoint);
     }
   }
   // The face moves with the pair's mean velocity; MFM then follows the contact within it.

@@ -42,8 +42,6 @@
 
 namespace vpmhd {
 
-PhysicsConfig physics_from_params(const config::Params& prm, int dim);
-
 template <int Dim, class S>
 class Engine final : public Simulation {
  public:

@@ -27,8 +27,17 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.h_tol = prm.get_double("Kernel.h_tolerance");
   c.h_max_iter = static_cast<int>(prm.get_int("Kernel.h_max_iterations"));
   c.cond_max = prm.get_double("Kernel.condition_number_max");
-  c.beta = prm.get_double("Hydro.slope_limiter_beta");
+  // GIZMO's reach (2) lowers every 2D error measured but raises direct-MFM's Brio-Wu 1D L1(rho) by
+  // a sixth (docs/accuracy.md, "The slope limiters against GIZMO's figures").
+  const double beta = prm.get_double("Hydro.slope_limiter_beta");
+  c.beta = beta >= 0 ? beta : dim == 1 ? 1.0 : 2.0;
   c.pairwise_limiter = prm.get_bool("Hydro.pairwise_limiter");
+  c.pairwise_midpoint = prm.get_double("Hydro.pairwise_limiter_midpoint");
+  // vp and ep rebuild B from the potentials and smooth it; limited with the wider reach too, that B
+  // made vp-MFV worse on Orszag-Tang and Brio-Wu and vp-MFM on Brio-Wu (same section).
+  const double beta_B = prm.get_double("MHD.field_slope_limiter_beta");
+  const std::string mhd = prm.get_string("MHD.scheme");
+  c.beta_B = beta_B >= 0 ? beta_B : (mhd == "vp" || mhd == "ep") ? std::min(1.0, c.beta) : c.beta;
   c.first_order_retry = prm.get_bool("Hydro.riemann_first_order_retry");
   c.u_floor = prm.get_double("Hydro.u_floor");
   c.dual_energy = prm.get_double("Hydro.dual_energy");
@@ -103,7 +112,11 @@ std::unique_ptr<Simulation> make_restarted_simulation(const std::string& checkpo
   // run directory has been moved since.
   std::string dir = std::filesystem::absolute(checkpoint).parent_path().parent_path().string(), quoted;
   for (char ch : dir) quoted += (ch == '"' || ch == '\\') ? std::string("\\") + ch : std::string(1, ch);
-  const config::Params prm = params_from_text(info.params_yaml, checkpoint, {"Snapshots.directory=\"" + quoted + "\""});
+  std::vector<std::string> sets{"Snapshots.directory=\"" + quoted + "\""};
+  // Checkpoints from before the pairwise limiter's midpoint was a parameter were run with 0.25.
+  if (info.params_yaml.find("pairwise_limiter_midpoint:") == std::string::npos)
+    sets.emplace_back("Hydro.pairwise_limiter_midpoint=0.25");
+  const config::Params prm = params_from_text(info.params_yaml, checkpoint, sets);
   InitialConditions ic;  // no particles: they come from the checkpoint
   ic.box.dim = info.dimension;
   ic.box.shear = scene_shearing_box(prm);
