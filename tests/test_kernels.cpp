@@ -99,7 +99,7 @@ static void check_linear_gradients(int n) {
       for (int d = 0; d < Dim; ++d) v += g[f][d] * p.x[d][i];
       p.prim[i * p.n_prim + f] = v;
     }
-  s.cfg.beta = 0;  // the limiter is off: we test the operator of Eq. 9 itself
+  s.cfg.beta = s.cfg.beta_B = 0;  // the limiter is off: we test the operator of Eq. 9 itself
   auto P = s.passes();
   std::fill(p.T.begin(), p.T.end(), 0.0);
   std::fill(p.rmax.begin(), p.rmax.end(), 0.0);

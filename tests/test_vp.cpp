@@ -18,7 +18,7 @@ namespace {
 template <int Dim>
 void eq9_gradients(test::MeshlessSetup<Dim>& s) {
   Particles& p = s.p;
-  s.cfg.beta = 0;
+  s.cfg.beta = s.cfg.beta_B = 0;
   auto P = s.passes();
   std::fill(p.T.begin(), p.T.end(), 0.0);
   std::fill(p.grad.begin(), p.grad.end(), 0.0);

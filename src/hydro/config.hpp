@@ -16,10 +16,10 @@ struct PhysicsConfig {
   double h_tol = 1e-4;
   int h_max_iter = 50;
   double cond_max = 1000;  // E's condition number above which the face falls back to SPH-like
-  double beta = 1.0;       // per-particle slope limiter
-  double beta_B = 1.0;     // the same for B (MHD.field_slope_limiter_beta, resolved per scheme)
+  double beta = 2.0;       // per-particle slope limiter (Hydro.slope_limiter_beta, resolved per dimension)
+  double beta_B = 2.0;     // the same for B (MHD.field_slope_limiter_beta, resolved per scheme)
   bool pairwise_limiter = true;
-  double pairwise_midpoint = 0.25;  // Hydro.pairwise_limiter_midpoint: psi2, the reach past the pair's mean
+  double pairwise_midpoint = 0.375;  // Hydro.pairwise_limiter_midpoint: psi2, the reach past the pair's mean
   bool first_order_retry = true;
   double u_floor = 1e-12;
   double dual_energy = 0;  // Hydro.dual_energy: the thermal fraction below which u comes from the entropy
