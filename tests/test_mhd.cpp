@@ -33,11 +33,12 @@ double interp(const std::vector<double>& x, const std::vector<double>& y, double
 }
 
 BrioWuErrors brio_wu_errors(const std::string& hydro, const std::string& scheme, bool global_step = true,
-                            std::vector<std::string> extra = {}, const reference::FVResult& ref = brio_wu_reference()) {
+                            std::vector<std::string> extra = {}, const reference::FVResult& ref = brio_wu_reference(),
+                            const std::string& scene = "brio_wu_1d") {
   std::vector<std::string> sets{"Hydro.scheme=" + hydro, "MHD.scheme=" + scheme,
                                 std::string("TimeIntegration.global_step=") + (global_step ? "true" : "false")};
   sets.insert(sets.end(), extra.begin(), extra.end());
-  auto sim = test::quiet_sim("brio_wu_1d", sets);
+  auto sim = test::quiet_sim(scene, sets);
   while (sim->step()) {}
   REQUIRE(sim->time() == Approx(0.2).epsilon(1e-15));
   std::vector<double> rr, rb;
@@ -96,11 +97,25 @@ TEST_CASE("Brio-Wu 1D with individual time steps as accurate as with global step
     }
   // vp-MFM met it only once its thermal energy followed the induced field (MHD.vp_energy,
   // docs/vp.md): with the total energy it measured 0.0144 individual against 0.0128 global,
-  // now 0.01037 against 0.01042.
+  // now 0.01034 against 0.01038.
   for (const char* hydro : {"mfm", "mfv"}) {
     const BrioWuErrors g = brio_wu_errors(hydro, "vp", true), s = brio_wu_errors(hydro, "vp", false);
     WARN("Brio-Wu 1D vp-" << hydro << ": L1(rho) individual " << s.l1_rho << ", global " << g.l1_rho);
     CHECK(s.l1_rho < 1.01 * g.l1_rho);
+  }
+}
+
+TEST_CASE("2D Brio-Wu at 448x28: cg-MFM and vp-MFV at or below GIZMO's L1 errors", "[validation][mhd]") {
+  // The bounds are GIZMO's own figures on this test (MFM, Powell + Dedner, 20 neighbours, its
+  // defaults; the consistency issue's shared ground): L1(rho) 0.0170, L1(By) 0.0246 on [1.5, 2.5]
+  // at t = 0.2 against a far finer 1D solution. Measured 0.0165 / 0.0209 and 0.0130 / 0.0243
+  // (docs/accuracy.md, "The slope limiters against GIZMO's figures"); the run is deterministic.
+  static const reference::FVResult fine = reference::brio_wu_reference(8192);
+  for (const auto& [hydro, scheme] : {std::pair<const char*, const char*>{"mfm", "cg"}, {"mfv", "vp"}}) {
+    const BrioWuErrors e = brio_wu_errors(hydro, scheme, false, {"Scene.resolution=112"}, fine, "brio_wu");
+    WARN("Brio-Wu 2D " << scheme << "-" << hydro << ": L1(rho) " << e.l1_rho << ", L1(By) " << e.l1_by);
+    CHECK(e.l1_rho <= 0.0170);
+    CHECK(e.l1_by <= 0.0246);
   }
 }
 
