@@ -154,6 +154,9 @@ TEST_CASE("the slope limiters take GIZMO's constants by default and B's reach fr
   CHECK(cfg({"MHD.scheme=vp", "Hydro.slope_limiter_beta=0"}).beta_B == 0.0);
   CHECK(cfg({"MHD.scheme=vp", "MHD.field_slope_limiter_beta=2"}).beta_B == 2.0);
   CHECK(cfg({"MHD.scheme=direct", "MHD.field_slope_limiter_beta=0.25"}).beta_B == 0.25);
+  // Between -1 and 0 is neither the automatic choice nor a reach.
+  CHECK_THROWS_AS(cfg({"Hydro.slope_limiter_beta=-0.5"}), config::ParamError);
+  CHECK_THROWS_AS(cfg({"MHD.field_slope_limiter_beta=-0.5"}), config::ParamError);
 
   // qi = 1, qj = 2: i's face value may pass the mean 1.5 by 0.375 of the jump, and undershoot
   // qmin by at most half of it; j's side mirrors that.
