@@ -253,12 +253,9 @@ struct Passes {
     const int ng = p.n_grad;
     const double reach = 0.5 * p.rmax[i];
     // Only the reconstructed primitives: potentials' gradients define B and stay unlimited.
-    for (int f = 0; f < p.n_prim; ++f) {
-      const double beta = (f >= W_BX && f <= W_BZ) ? cfg.beta_B : cfg.beta;
-      if (beta > 0)
-        limit_slope<Dim>(&p.grad[(i * ng + f) * 3], p.prim[i * p.n_prim + f], p.gmin[i * p.n_prim + f],
-                         p.gmax[i * p.n_prim + f], reach, beta);
-    }
+    for (int f = 0; f < p.n_prim; ++f)
+      limit_slope<Dim>(&p.grad[(i * ng + f) * 3], p.prim[i * p.n_prim + f], p.gmin[i * p.n_prim + f],
+                       p.gmax[i * p.n_prim + f], reach, limiter_beta(cfg, f));
   }
 
   // ---------------------------------------------------------------- fluxes (Eq. 10, 26)

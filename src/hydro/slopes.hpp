@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/particles.hpp"
+#include "hydro/config.hpp"
+
 namespace vpmhd {
 
 // g <- T g (Dim x Dim part of a row-major 3x3 T); zero where E could not be inverted.
@@ -18,9 +21,16 @@ inline void apply_gradient_matrix(const double* T, bool ok, double* g) {
   for (int d = 0; d < 3; ++d) g[d] = out[d];
 }
 
-// Scale g so that q + g . dx stays within [lo, hi] (times beta) out to |dx| = reach.
+// The limiter's reach for primitive f: B has its own (MHD.field_slope_limiter_beta).
+inline double limiter_beta(const PhysicsConfig& cfg, int f) {
+  return (f >= W_BX && f <= W_BZ) ? cfg.beta_B : cfg.beta;
+}
+
+// Scale g so that q + g . dx stays within [lo, hi] (times beta) out to |dx| = reach; beta <= 0
+// turns the limiter off.
 template <int Dim>
 inline void limit_slope(double* g, double q, double lo, double hi, double reach, double beta) {
+  if (!(beta > 0)) return;
   double gn = 0;
   for (int d = 0; d < Dim; ++d) gn += g[d] * g[d];
   gn = std::sqrt(gn);

@@ -223,9 +223,8 @@ struct SmoothedPotential : FieldFaces {
     for (int f : slope_fields) {
       double* g = &p.grad[(i * ng + f) * 3];
       apply_gradient_matrix<Dim>(&p.T[i * 9], ok, g);
-      const double beta = f == W_P ? cfg.beta : cfg.beta_B;
-      if (beta > 0)
-        limit_slope<Dim>(g, p.prim[i * np + f], p.gmin[i * np + f], p.gmax[i * np + f], 0.5 * p.rmax[i], beta);
+      limit_slope<Dim>(g, p.prim[i * np + f], p.gmin[i * np + f], p.gmax[i * np + f], 0.5 * p.rmax[i],
+                       limiter_beta(cfg, f));
     }
   }
 

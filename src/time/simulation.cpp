@@ -27,19 +27,21 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.h_tol = prm.get_double("Kernel.h_tolerance");
   c.h_max_iter = static_cast<int>(prm.get_int("Kernel.h_max_iterations"));
   c.cond_max = prm.get_double("Kernel.condition_number_max");
+  // A limiter reach: 0 to 2, or -1 for the automatic choice (`automatic` says what that is).
+  auto reach = [&](const std::string& key, const char* automatic) {
+    const double b = prm.get_double(key);
+    if (b < 0 && b != -1) throw config::ParamError(key + ": allowed values: -1 (" + automatic + ") or 0 to 2");
+    return b;
+  };
   // GIZMO's reach (2) lowers every 2D error measured but raises direct-MFM's Brio-Wu 1D L1(rho) by
   // a sixth (docs/accuracy.md, "The slope limiters against GIZMO's figures").
-  const double beta = prm.get_double("Hydro.slope_limiter_beta");
-  if (beta < 0 && beta != -1)
-    throw config::ParamError("Hydro.slope_limiter_beta: allowed values: -1 (by dimension) or 0 to 2");
+  const double beta = reach("Hydro.slope_limiter_beta", "by dimension");
   c.beta = beta >= 0 ? beta : dim == 1 ? 1.0 : 2.0;
   c.pairwise_limiter = prm.get_bool("Hydro.pairwise_limiter");
   c.pairwise_midpoint = prm.get_double("Hydro.pairwise_limiter_midpoint");
   // vp and ep rebuild B from the potentials and smooth it; limited with the wider reach too, that B
   // made vp-MFV worse on Orszag-Tang and Brio-Wu and vp-MFM on Brio-Wu (same section).
-  const double beta_B = prm.get_double("MHD.field_slope_limiter_beta");
-  if (beta_B < 0 && beta_B != -1)
-    throw config::ParamError("MHD.field_slope_limiter_beta: allowed values: -1 (the scheme's own) or 0 to 2");
+  const double beta_B = reach("MHD.field_slope_limiter_beta", "the scheme's own");
   const std::string mhd = prm.get_string("MHD.scheme");
   c.beta_B = beta_B >= 0 ? beta_B : (mhd == "vp" || mhd == "ep") ? std::min(1.0, c.beta) : c.beta;
   c.first_order_retry = prm.get_bool("Hydro.riemann_first_order_retry");
