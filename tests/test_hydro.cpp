@@ -157,6 +157,15 @@ TEST_CASE("the slope limiters take GIZMO's constants by default and B's reach fr
   // Between -1 and 0 is neither the automatic choice nor a reach.
   CHECK_THROWS_AS(cfg({"Hydro.slope_limiter_beta=-0.5"}), config::ParamError);
   CHECK_THROWS_AS(cfg({"MHD.field_slope_limiter_beta=-0.5"}), config::ParamError);
+  // Dedner's damping: the paper's 0.03 for direct and cg, 0.2 for vp and ep, whose psi corrects
+  // only the face's normal field (docs/vp.md, "Dedner's damping and the smoothing's support").
+  CHECK(cfg({"MHD.scheme=direct"}).cr == 0.03);
+  CHECK(cfg({"MHD.scheme=cg"}).cr == 0.03);
+  CHECK(cfg({"MHD.scheme=vp"}).cr == 0.2);
+  CHECK(cfg({"MHD.scheme=ep"}).cr == 0.2);
+  CHECK(cfg({"MHD.scheme=vp", "MHD.dedner_cr=0.03"}).cr == 0.03);
+  CHECK(cfg({"MHD.scheme=vp"}).vp_smoothing_length == 0.95);
+  CHECK_THROWS_AS(cfg({"MHD.dedner_cr=-0.5"}), config::ParamError);
 
   // qi = 1, qj = 2: i's face value may pass the mean 1.5 by 0.375 of the jump, and undershoot
   // qmin by at most half of it; j's side mirrors that.

@@ -105,13 +105,14 @@ TEST_CASE("Brio-Wu 1D with individual time steps as accurate as with global step
   }
 }
 
-TEST_CASE("2D Brio-Wu at 448x28: cg-MFM and vp-MFV at or below GIZMO's L1 errors", "[validation][mhd]") {
+TEST_CASE("2D Brio-Wu at 448x28: cg-MFM and vp at or below GIZMO's L1 errors", "[validation][mhd]") {
   // The bounds are GIZMO's own figures on this test (MFM, Powell + Dedner, 20 neighbours, its
   // defaults; the consistency issue's shared ground): L1(rho) 0.0170, L1(By) 0.0246 on [1.5, 2.5]
-  // at t = 0.2 against a far finer 1D solution. Measured 0.0165 / 0.0209 and 0.0130 / 0.0243
-  // (docs/accuracy.md, "The slope limiters against GIZMO's figures"); the run is deterministic.
+  // at t = 0.2 against a far finer 1D solution. Measured cg-MFM 0.0165 / 0.0209, vp-MFM 0.0167 /
+  // 0.0242, vp-MFV 0.0130 / 0.0234 (docs/accuracy.md, "The slope limiters against GIZMO's
+  // figures"; docs/vp.md, "Dedner's damping and the smoothing's support"); the run is deterministic.
   static const reference::FVResult fine = reference::brio_wu_reference(8192);
-  for (const auto& [hydro, scheme] : {std::pair<const char*, const char*>{"mfm", "cg"}, {"mfv", "vp"}}) {
+  for (const auto& [hydro, scheme] : {std::pair<const char*, const char*>{"mfm", "cg"}, {"mfm", "vp"}, {"mfv", "vp"}}) {
     const BrioWuErrors e = brio_wu_errors(hydro, scheme, false, {"Scene.resolution=112"}, fine, "brio_wu");
     WARN("Brio-Wu 2D " << scheme << "-" << hydro << ": L1(rho) " << e.l1_rho << ", L1(By) " << e.l1_by);
     CHECK(e.l1_rho <= 0.0170);

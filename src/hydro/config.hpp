@@ -29,11 +29,12 @@ struct PhysicsConfig {
   bool powell = true;
   bool dedner = true;
   double ch_factor = 0.5;  // c_h = ch_factor * max signal speed
-  double cr = 0.03;        // tau = L / (c_r c_h)
+  double cr = 0.03;        // tau = L / (c_r c_h): direct's and cg's (a vp or ep run takes 0.2)
   int cg_iterations = 3;
   double cg_tolerance = 1e-3;
   bool vp_smoothing = true;
   bool vp_volume_weights = true;     // MHD.vp_smoothing_weights: volume (V_j W_ij) or kernel (W_ij)
+  double vp_smoothing_length = 0.95;  // MHD.vp_smoothing_length: the smoothing kernel's support over h
   bool vp_same_step_slopes = false;  // MHD.vp_same_step_slopes
   bool vp_induction_energy = true;   // MHD.vp_energy: induction (true) or total
   double vp_resistivity = 0;            // MHD.vp_resistivity: alpha of the sheet-restricted resistivity

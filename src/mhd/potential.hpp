@@ -138,7 +138,7 @@ struct SmoothedPotential : FieldFaces {
     if (pass.id == slope_pass.id) return;  // q_i - q_i = 0
     Particles& p = P.p;
     double* ai = &p.aux[i * p.n_aux];
-    const double w = (P.cfg.vp_volume_weights ? p.volume[i] : 1.0) * P.K.W(0.0, p.h[i]);
+    const double w = (P.cfg.vp_volume_weights ? p.volume[i] : 1.0) * P.K.W(0.0, P.cfg.vp_smoothing_length * p.h[i]);
     for (int d = 0; d < 3; ++d) ai[AUX_NUM + d] += w * ai[AUX_BD + d];
     ai[AUX_DEN] += w;
   }
@@ -162,11 +162,15 @@ struct SmoothedPotential : FieldFaces {
     double* ak = &p.aux[k * p.n_aux];
     const double* ao = &p.aux[o * p.n_aux];
     const bool lap = Derived::resistive && P.cfg.vp_resistivity > 0;
-    double W, dW = 0, dWdH;
-    if (lap)
-      P.K.eval(r, p.h[k], W, dW, dWdH);
-    else
-      W = P.K.W(r, p.h[k]);
+    double W = 0, dW = 0, dWdH;
+    const double hs = P.cfg.vp_smoothing_length * p.h[k];
+    if (lap) {
+      double Wh;
+      P.K.eval(r, p.h[k], Wh, dW, dWdH);
+      W = hs == p.h[k] ? Wh : (r < hs ? P.K.W(r, hs) : 0.0);
+    } else if (r < hs) {
+      W = P.K.W(r, hs);
+    }
     const double w = (P.cfg.vp_volume_weights ? p.volume[o] : 1.0) * W;
     for (int d = 0; d < 3; ++d) ak[AUX_NUM + d] += w * ao[AUX_BD + d];
     ak[AUX_DEN] += w;

@@ -52,11 +52,16 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.powell = prm.get_bool("MHD.powell");
   c.dedner = prm.get_bool("MHD.dedner");
   c.ch_factor = prm.get_double("MHD.dedner_ch_factor");
-  c.cr = prm.get_double("MHD.dedner_cr");
+  // vp and ep rebuild B from the potentials each step, so psi corrects only the face's normal
+  // field; damped faster, it cut vp-MFM's Brio-Wu L1(By) by 5 % (docs/vp.md, "Dedner's damping").
+  const double cr = prm.get_double("MHD.dedner_cr");
+  if (cr < 0 && cr != -1) throw config::ParamError("MHD.dedner_cr: allowed values: -1 (the scheme's own) or 0 to 10");
+  c.cr = cr >= 0 ? cr : (mhd == "vp" || mhd == "ep") ? 0.2 : 0.03;
   c.cg_iterations = static_cast<int>(prm.get_int("MHD.cg_iterations"));
   c.cg_tolerance = prm.get_double("MHD.cg_tolerance");
   c.vp_smoothing = prm.get_bool("MHD.vp_smoothing");
   c.vp_volume_weights = prm.get_string("MHD.vp_smoothing_weights") == "volume";
+  c.vp_smoothing_length = prm.get_double("MHD.vp_smoothing_length");
   c.vp_same_step_slopes = prm.get_bool("MHD.vp_same_step_slopes");
   c.vp_induction_energy = prm.get_string("MHD.vp_energy") == "induction";
   c.vp_resistivity = prm.get_double("MHD.vp_resistivity");
@@ -122,6 +127,9 @@ std::unique_ptr<Simulation> make_restarted_simulation(const std::string& checkpo
   // Checkpoints from before the pairwise limiter's midpoint was a parameter were run with 0.25.
   if (info.params_yaml.find("pairwise_limiter_midpoint:") == std::string::npos)
     sets.emplace_back("Hydro.pairwise_limiter_midpoint=0.25");
+  // ... and those from before the smoothing's support was a parameter, with the kernel's own.
+  if (info.params_yaml.find("vp_smoothing_length:") == std::string::npos)
+    sets.emplace_back("MHD.vp_smoothing_length=1");
   const config::Params prm = params_from_text(info.params_yaml, checkpoint, sets);
   InitialConditions ic;  // no particles: they come from the checkpoint
   ic.box.dim = info.dimension;
