@@ -128,6 +128,11 @@ TEST_CASE("bad parameters exit with status 2 and name the key", "[unit][cli]") {
   CHECK_THAT(e, Catch::Contains("TimeIntegration.cfl") && Catch::Contains("range"));
   CHECK(run("Scene:\n  name: sod_1d\nHydro:\n  scheme: sph\n", e) == 2);
   CHECK_THAT(e, Catch::Contains("mfm, mfv"));
+  // Values only the scheme setup can judge are named by `check` too.
+  CHECK(run("Scene:\n  name: sod_1d\nMHD:\n  dedner_cr: -0.5\n", e) == 2);
+  CHECK_THAT(e, Catch::Contains("MHD.dedner_cr"));
+  CHECK(run("Scene:\n  name: sod_1d\nHydro:\n  slope_limiter_beta: -0.5\n", e) == 2);
+  CHECK_THAT(e, Catch::Contains("Hydro.slope_limiter_beta"));
   CHECK(run("Scene:\n  name: sod_1d\n", e) == 0);
   std::ostringstream out, err;
   CHECK(app::main_with_args({"run", (dir.path / "missing.yml").string()}, out, err) == 2);

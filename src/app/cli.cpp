@@ -6,6 +6,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "hydro/config.hpp"
 #include "io/info.hpp"
 #include "io/run_directory.hpp"
 #include "scenes/scenes.hpp"
@@ -168,6 +169,9 @@ int main_with_args(const std::vector<std::string>& args, std::ostream& out, std:
   std::optional<config::Params> prm;
   try {
     prm = load_params(cli.file, cli.sets, cli.scene);
+    // Values the schema's ranges cannot judge alone (a reach or a damping between -1 and 0) are
+    // refused here, so that `check` names them too; they do not depend on the dimension.
+    physics_from_params(*prm, 2);
   } catch (const config::ParamError& e) {
     err << "vpmhd: " << e.what() << "\n";
     return 2;
