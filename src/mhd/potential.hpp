@@ -162,15 +162,11 @@ struct SmoothedPotential : FieldFaces {
     double* ak = &p.aux[k * p.n_aux];
     const double* ao = &p.aux[o * p.n_aux];
     const bool lap = Derived::resistive && P.cfg.vp_resistivity > 0;
-    double W = 0, dW = 0, dWdH;
+    // The smoothing's own support; the Laplacian keeps the kernel's.
     const double hs = P.cfg.vp_smoothing_length * p.h[k];
-    if (lap) {
-      double Wh;
-      P.K.eval(r, p.h[k], Wh, dW, dWdH);
-      W = hs == p.h[k] ? Wh : (r < hs ? P.K.W(r, hs) : 0.0);
-    } else if (r < hs) {
-      W = P.K.W(r, hs);
-    }
+    const double W = r < hs ? P.K.W(r, hs) : 0.0;
+    double Wh, dW = 0, dWdH;
+    if (lap) P.K.eval(r, p.h[k], Wh, dW, dWdH);
     const double w = (P.cfg.vp_volume_weights ? p.volume[o] : 1.0) * W;
     for (int d = 0; d < 3; ++d) ak[AUX_NUM + d] += w * ao[AUX_BD + d];
     ak[AUX_DEN] += w;

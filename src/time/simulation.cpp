@@ -27,11 +27,15 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.h_tol = prm.get_double("Kernel.h_tolerance");
   c.h_max_iter = static_cast<int>(prm.get_int("Kernel.h_max_iterations"));
   c.cond_max = prm.get_double("Kernel.condition_number_max");
-  // A limiter reach: 0 to 2, or -1 for the automatic choice (`automatic` says what that is).
-  auto reach = [&](const std::string& key, const char* automatic) {
+  // A value in the schema's range `values`, or -1 for the automatic choice (`automatic` says what
+  // that is); the schema lets through what lies between.
+  auto value_or_automatic = [&](const std::string& key, const char* automatic, const char* values) {
     const double b = prm.get_double(key);
-    if (b < 0 && b != -1) throw config::ParamError(key + ": allowed values: -1 (" + automatic + ") or 0 to 2");
+    if (b < 0 && b != -1) throw config::ParamError(key + ": allowed values: -1 (" + automatic + ") or " + values);
     return b;
+  };
+  auto reach = [&](const std::string& key, const char* automatic) {
+    return value_or_automatic(key, automatic, "0 to 2");
   };
   // GIZMO's reach (2) lowers every 2D error measured but raises direct-MFM's Brio-Wu 1D L1(rho) by
   // a sixth (docs/accuracy.md, "The slope limiters against GIZMO's figures").
@@ -43,7 +47,8 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   // made vp-MFV worse on Orszag-Tang and Brio-Wu and vp-MFM on Brio-Wu (same section).
   const double beta_B = reach("MHD.field_slope_limiter_beta", "the scheme's own");
   const std::string mhd = prm.get_string("MHD.scheme");
-  c.beta_B = beta_B >= 0 ? beta_B : (mhd == "vp" || mhd == "ep") ? std::min(1.0, c.beta) : c.beta;
+  const bool potentials = mhd == "vp" || mhd == "ep";
+  c.beta_B = beta_B >= 0 ? beta_B : potentials ? std::min(1.0, c.beta) : c.beta;
   c.first_order_retry = prm.get_bool("Hydro.riemann_first_order_retry");
   c.u_floor = prm.get_double("Hydro.u_floor");
   c.dual_energy = prm.get_double("Hydro.dual_energy");
@@ -54,9 +59,8 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.ch_factor = prm.get_double("MHD.dedner_ch_factor");
   // vp and ep rebuild B from the potentials each step, so psi corrects only the face's normal
   // field; damped faster, it cut vp-MFM's Brio-Wu L1(By) by 5 % (docs/vp.md, "Dedner's damping").
-  const double cr = prm.get_double("MHD.dedner_cr");
-  if (cr < 0 && cr != -1) throw config::ParamError("MHD.dedner_cr: allowed values: -1 (the scheme's own) or 0 to 10");
-  c.cr = cr >= 0 ? cr : (mhd == "vp" || mhd == "ep") ? 0.2 : 0.03;
+  const double cr = value_or_automatic("MHD.dedner_cr", "the scheme's own", "0 to 10");
+  c.cr = cr >= 0 ? cr : potentials ? 0.2 : 0.03;
   c.cg_iterations = static_cast<int>(prm.get_int("MHD.cg_iterations"));
   c.cg_tolerance = prm.get_double("MHD.cg_tolerance");
   c.vp_smoothing = prm.get_bool("MHD.vp_smoothing");
