@@ -163,3 +163,5 @@ endif()
 # The core's arithmetic rate and memory bandwidth with this build's flags, for the roofline of
 # docs/performance.md (examples/bench/roofline.py).
 add_executable(vpmhd_machine examples/bench/machine.cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(vpmhd_machine PRIVATE Threads::Threads)

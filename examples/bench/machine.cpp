@@ -1,15 +1,21 @@
 // The roofs of one core, measured with the compiler and flags of the build it is part of
 // (docs/performance.md, "Roofline"): the double-precision arithmetic rate of independent
-// multiply-add chains, the rate of scalar divisions and square roots, and the memory bandwidth of the STREAM triad (McCalpin 1995) on arrays
-// far larger than the last-level cache. Prints one JSON object.
+// multiply-add chains, the rate of scalar divisions and square roots, and the memory bandwidth of the STREAM triad
+// (McCalpin 1995) on arrays far larger than the last-level cache. Prints one JSON object.
 //
-//   vpmhd_machine [--mib N]    (N: MiB per triad array, default 256)
+//   vpmhd_machine [--mib N] [--threads T]
+//
+// N: MiB per triad array (default 256). T: the triad runs on T threads at once, each on its own
+// arrays, and triad_gbs is their sum (default 1): whether the cores of a node share its
+// bandwidth, the question a thread-scaling figure asks of a memory-bound pass.
 #include <algorithm>
+#include <barrier>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -66,31 +72,51 @@ double arithmetic_rate(double& sink) {
 }
 
 // STREAM's triad a = b + s c, counted as STREAM counts it: 24 bytes per element (the write
-// allocation of a is not counted), best of 5.
-double triad_bandwidth(std::size_t n, double& sink) {
-  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
-  const double s = 3.0;
+// allocation of a is not counted), best of 5. With several threads each repetition starts on a
+// barrier and lasts until the slowest thread ends, so the sum is what the threads got together.
+double triad_bandwidth(std::size_t n, int threads, double& sink) {
+  constexpr int kReps = 5;
+  std::vector<std::vector<double>> seconds(threads, std::vector<double>(kReps, 0.0));
+  std::vector<double> sinks(threads, 0.0);
+  std::barrier sync(threads);
+  auto body = [&](int t) {
+    std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+    const double s = 3.0;
+    for (int rep = 0; rep < kReps; ++rep) {
+      sync.arrive_and_wait();
+      const auto t0 = clock_type::now();
+      for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + s * c[i];
+      seconds[t][rep] = seconds_since(t0);
+      sinks[t] += a[n / 2];
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(body, t);
+  body(0);
+  for (auto& th : pool) th.join();
   double best = 0;
-  for (int rep = 0; rep < 5; ++rep) {
-    const auto t0 = clock_type::now();
-    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + s * c[i];
-    const double dt = seconds_since(t0);
-    best = std::max(best, 24.0 * static_cast<double>(n) / dt);
-    sink += a[n / 2];
+  for (int rep = 0; rep < kReps; ++rep) {
+    double slowest = 0;
+    for (int t = 0; t < threads; ++t) slowest = std::max(slowest, seconds[t][rep]);
+    best = std::max(best, 24.0 * static_cast<double>(n) * threads / slowest);
   }
+  for (double x : sinks) sink += x;
   return best;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  long mib = 256;
+  long mib = 256, threads = 1;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     if (a == "--mib" && k + 1 < argc) {
       mib = std::strtol(argv[++k], nullptr, 10);
+    } else if (a == "--threads" && k + 1 < argc) {
+      threads = std::strtol(argv[++k], nullptr, 10);
     } else {
-      std::fprintf(stderr, "vpmhd_machine: unknown option %s; usage: vpmhd_machine [--mib N]\n", a.c_str());
+      std::fprintf(stderr, "vpmhd_machine: unknown option %s; usage: vpmhd_machine [--mib N] [--threads T]\n",
+                   a.c_str());
       return 2;
     }
   }
@@ -98,14 +124,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vpmhd_machine: --mib must be at least 1\n");
     return 2;
   }
+  if (threads < 1 || threads > 1024) {
+    std::fprintf(stderr, "vpmhd_machine: --threads must be between 1 and 1024\n");
+    return 2;
+  }
   double sink = 0;
   const double flops = arithmetic_rate(sink);
   const double divs = divide_sqrt_rate(sink);
   const std::size_t n = static_cast<std::size_t>(mib) * 1024 * 1024 / sizeof(double);
-  const double bw = triad_bandwidth(n, sink);
+  const double bw = triad_bandwidth(n, static_cast<int>(threads), sink);
   std::printf(
       "{\"peak_gflops\": %.3f, \"div_sqrt_per_ns\": %.3f, \"triad_gbs\": %.3f, \"triad_mib_per_array\": %ld, "
-      "\"checksum\": %.6g}\n",
-      flops * 1e-9, divs * 1e-9, bw * 1e-9, mib, sink);
+      "\"triad_threads\": %ld, \"checksum\": %.6g}\n",
+      flops * 1e-9, divs * 1e-9, bw * 1e-9, mib, threads, sink);
   return 0;
 }
