@@ -7,13 +7,20 @@
 //
 // N: MiB per triad array (default 256). T: the triad runs on T threads at once, each on its own
 // arrays, and triad_gbs is their sum (default 1): whether the cores of a node share its
-// bandwidth, the question a thread-scaling figure asks of a memory-bound pass.
+// bandwidth, the question a thread-scaling figure asks of a memory-bound pass. With T >= 2 it
+// also times a dependent walk through 2 MiB of cache lines just written by the first CPU, walked
+// by that CPU and by the second (latency_own_ns, latency_other_ns): what a task pays for a cell
+// whose lines another core touched last.
 #include <algorithm>
 #include <barrier>
+#include <pthread.h>
+#include <sched.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <numeric>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -104,6 +111,52 @@ double triad_bandwidth(std::size_t n, int threads, double& sink) {
   return best;
 }
 
+// The n-th CPU this process may run on, or -1.
+int allowed_cpu(int n) {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return -1;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set) && n-- == 0) return c;
+  return -1;
+}
+
+void pin_to(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+}
+
+// ns per step of a walk through one pointer per 64-byte line in random order (so no prefetcher
+// hides the latency), the chain written by CPU `writer` just before CPU `reader` walks it; best
+// of 5.
+double line_latency_ns(std::size_t kib, int writer, int reader, double& sink) {
+  struct alignas(64) Line {
+    std::size_t next;
+  };
+  const std::size_t n = kib * 1024 / sizeof(Line);
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(12345));
+  std::vector<Line> lines(n);
+  double best = 1e300;
+  for (int rep = 0; rep < 5; ++rep) {
+    std::thread([&] {
+      pin_to(writer);
+      for (std::size_t k = 0; k < n; ++k) lines[order[k]].next = order[(k + 1) % n];
+    }).join();
+    std::thread([&] {
+      pin_to(reader);
+      std::size_t at = order[0];
+      const auto t0 = clock_type::now();
+      for (std::size_t k = 0; k < n; ++k) at = lines[at].next;
+      best = std::min(best, seconds_since(t0) * 1e9 / static_cast<double>(n));
+      sink += static_cast<double>(at);
+    }).join();
+  }
+  return best;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -133,9 +186,20 @@ int main(int argc, char** argv) {
   const double divs = divide_sqrt_rate(sink);
   const std::size_t n = static_cast<std::size_t>(mib) * 1024 * 1024 / sizeof(double);
   const double bw = triad_bandwidth(n, static_cast<int>(threads), sink);
+  std::string latency;
+  const int first = allowed_cpu(0), second = allowed_cpu(1);
+  if (threads >= 2 && first >= 0 && second >= 0) {
+    constexpr std::size_t kKib = 2048;
+    const double own = line_latency_ns(kKib, first, first, sink);
+    const double other = line_latency_ns(kKib, first, second, sink);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ", \"latency_kib\": %zu, \"latency_own_ns\": %.1f, \"latency_other_ns\": %.1f", kKib,
+                  own, other);
+    latency = buf;
+  }
   std::printf(
       "{\"peak_gflops\": %.3f, \"div_sqrt_per_ns\": %.3f, \"triad_gbs\": %.3f, \"triad_mib_per_array\": %ld, "
-      "\"triad_threads\": %ld, \"checksum\": %.6g}\n",
-      flops * 1e-9, divs * 1e-9, bw * 1e-9, mib, threads, sink);
+      "\"triad_threads\": %ld%s, \"checksum\": %.6g}\n",
+      flops * 1e-9, divs * 1e-9, bw * 1e-9, mib, threads, latency.c_str(), sink);
   return 0;
 }
