@@ -39,7 +39,9 @@ def run(vpmhd, scheme, args, directory):
     sets = [f"MHD.scheme={scheme}", f"Scene.resolution={args.resolution}", f"Scene.slab_layers={args.layers}",
             "Scene.perturbation=0", f"Scene.eps_p={args.eps}", f"TimeIntegration.time_end={args.fit[1]}",
             f"Snapshots.directory={directory}", "Snapshots.times=[" + ",".join(f"{t:g}" for t in times) + "]"]
-    cmd = [vpmhd, "run", "--scene", "mri_2d_netflux", "--quiet", "--overwrite", "--threads", str(args.threads)]
+    cmd = [vpmhd, "run", "--scene", "mri_2d_netflux", "--quiet", "--overwrite"]
+    if args.threads > 0:  # vpmhd's --threads takes a positive count; without it Runtime.threads (0: all cores)
+        cmd += ["--threads", str(args.threads)]
     for s in sets + args.set:
         cmd += ["--set", s]
     t0 = time.time()
@@ -64,7 +66,7 @@ def main(argv=None):
     ap.add_argument("--layers", type=int, default=0)
     ap.add_argument("--eps", type=float, default=1e-4)
     ap.add_argument("--fit", default="0.25,1.0")
-    ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--threads", type=int, default=0, help="threads per run (default 0: all cores)")
     ap.add_argument("--out", default="output/mri_growth")
     ap.add_argument("--set", action="append", default=[], help="a parameter for every run, as vpmhd --set takes it")
     args = ap.parse_args(argv)
