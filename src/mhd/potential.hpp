@@ -26,6 +26,12 @@ struct SmoothedPotential : FieldFaces {
   // J_z = curl B_d and then the Ohmic heating V eta J_z^2 of the step.
   static constexpr int AUX_BD = 0, AUX_NUM = 3, AUX_DEN = 6, AUX_EK = 7, AUX_LAP = 8, AUX_OHM = 9;
   static constexpr bool resistive = false;
+  // B is rebuilt from the potentials each step, so psi corrects only the face's normal field;
+  // damped faster, it cut vp-MFM's Brio-Wu L1(By) by 5 % (docs/vp.md, "Dedner's damping").
+  static constexpr double dedner_cr = 0.2;
+  // That B, smoothed, limited with the hydro's wider reach made vp-MFV worse on Orszag-Tang and
+  // Brio-Wu and vp-MFM on Brio-Wu (docs/accuracy.md, "The slope limiters against GIZMO's figures").
+  static constexpr double field_reach_max = 1.0;
   template <int Dim>
   static constexpr int n_aux() {
     return Derived::resistive ? 10 : 8;

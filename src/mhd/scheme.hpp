@@ -34,6 +34,8 @@ concept MhdScheme = requires(Particles& p, const Particles& cp, const PhysicsCon
   { S::has_B } -> std::convertible_to<bool>;
   { S::n_cons } -> std::convertible_to<int>;
   { S::n_prim } -> std::convertible_to<int>;
+  { S::dedner_cr } -> std::convertible_to<double>;        // MHD.dedner_cr = -1
+  { S::field_reach_max } -> std::convertible_to<double>;  // MHD.field_slope_limiter_beta = -1
   { S::template n_extra<Dim>() } -> std::convertible_to<int>;
   { S::template n_aux<Dim>() } -> std::convertible_to<int>;
   { S::passes(cfg) } -> std::same_as<std::vector<const tasks::Pass*>>;

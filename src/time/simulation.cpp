@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -9,6 +10,7 @@
 #include "config/params.hpp"
 #include "hydro/config.hpp"
 #include "io/run_directory.hpp"
+#include "mhd/schemes.hpp"
 #include "scenes/mri.hpp"
 #include "scenes/scenes.hpp"
 #include "time/dispatch.hpp"
@@ -43,12 +45,10 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.beta = beta >= 0 ? beta : dim == 1 ? 1.0 : 2.0;
   c.pairwise_limiter = prm.get_bool("Hydro.pairwise_limiter");
   c.pairwise_midpoint = prm.get_double("Hydro.pairwise_limiter_midpoint");
-  // vp and ep rebuild B from the potentials and smooth it; limited with the wider reach too, that B
-  // made vp-MFV worse on Orszag-Tang and Brio-Wu and vp-MFM on Brio-Wu (same section).
+  // "The scheme's own" values live with each scheme (src/mhd/*/scheme.hpp, with their reasons).
+  const mhd::SchemeDefaults own = mhd::defaults_of(mhd::AllSchemes{}, prm.get_string("MHD.scheme"));
   const double beta_B = reach("MHD.field_slope_limiter_beta", "the scheme's own");
-  const std::string mhd = prm.get_string("MHD.scheme");
-  const bool potentials = mhd == "vp" || mhd == "ep";
-  c.beta_B = beta_B >= 0 ? beta_B : potentials ? std::min(1.0, c.beta) : c.beta;
+  c.beta_B = beta_B >= 0 ? beta_B : std::min(own.field_reach_max, c.beta);
   c.first_order_retry = prm.get_bool("Hydro.riemann_first_order_retry");
   c.u_floor = prm.get_double("Hydro.u_floor");
   c.dual_energy = prm.get_double("Hydro.dual_energy");
@@ -57,10 +57,8 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.powell = prm.get_bool("MHD.powell");
   c.dedner = prm.get_bool("MHD.dedner");
   c.ch_factor = prm.get_double("MHD.dedner_ch_factor");
-  // vp and ep rebuild B from the potentials each step, so psi corrects only the face's normal
-  // field; damped faster, it cut vp-MFM's Brio-Wu L1(By) by 5 % (docs/vp.md, "Dedner's damping").
   const double cr = value_or_automatic("MHD.dedner_cr", "the scheme's own", "0 to 10");
-  c.cr = cr >= 0 ? cr : potentials ? 0.2 : 0.03;
+  c.cr = cr >= 0 ? cr : own.dedner_cr;
   c.cg_iterations = static_cast<int>(prm.get_int("MHD.cg_iterations"));
   c.cg_tolerance = prm.get_double("MHD.cg_tolerance");
   c.vp_smoothing = prm.get_bool("MHD.vp_smoothing");

@@ -22,6 +22,9 @@ struct None : NoPasses {
   static constexpr bool has_B = false;
   static constexpr int n_cons = N_CONS_HYDRO;  // mass, momentum, energy
   static constexpr int n_prim = N_PRIM_HYDRO;
+  // The scheme's own MHD.dedner_cr and cap on B's limiter reach (no field: neither is read).
+  static constexpr double dedner_cr = 0.03;
+  static constexpr double field_reach_max = 2.0;
   template <int Dim>
   static constexpr int n_extra() {
     return 0;
