@@ -11,10 +11,11 @@
 // also times a dependent walk through 2 MiB of cache lines just written by the first CPU, walked
 // by that CPU and by the second (latency_own_ns, latency_other_ns): what a task pays for a cell
 // whose lines another core touched last.
-#include <algorithm>
-#include <barrier>
 #include <pthread.h>
 #include <sched.h>
+
+#include <algorithm>
+#include <barrier>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -187,8 +188,7 @@ int main(int argc, char** argv) {
   const std::size_t n = static_cast<std::size_t>(mib) * 1024 * 1024 / sizeof(double);
   const double bw = triad_bandwidth(n, static_cast<int>(threads), sink);
   std::string latency;
-  const int first = allowed_cpu(0), second = allowed_cpu(1);
-  if (threads >= 2 && first >= 0 && second >= 0) {
+  if (const int first = allowed_cpu(0), second = allowed_cpu(1); threads >= 2 && first >= 0 && second >= 0) {
     constexpr std::size_t kKib = 2048;
     const double own = line_latency_ns(kKib, first, first, sink);
     const double other = line_latency_ns(kKib, first, second, sink);

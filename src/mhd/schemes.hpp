@@ -23,9 +23,9 @@ struct SchemeDefaults {
 };
 template <class... S>
 SchemeDefaults defaults_of(SchemeList<S...>, const std::string& name) {
-  SchemeDefaults d{-1, -1};
-  ((name == S::name ? (d = SchemeDefaults{S::dedner_cr, S::field_reach_max}, true) : false) || ...);
-  if (d.dedner_cr < 0) throw std::invalid_argument("MHD.scheme=" + name + ": not a scheme of this build");
+  SchemeDefaults d{};
+  const bool found = ((name == S::name ? (d = SchemeDefaults{S::dedner_cr, S::field_reach_max}, true) : false) || ...);
+  if (!found) throw std::invalid_argument("MHD.scheme=" + name + ": not a scheme of this build");
   return d;
 }
 

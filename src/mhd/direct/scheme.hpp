@@ -4,6 +4,7 @@
 // Eq. 3 as face-integrated in Eq. 14-16, the cleaning speed of Eq. 17 and tau_i = L_i/(c_r c_h,i).
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -23,10 +24,10 @@ struct FieldFaces : NoPasses {
   static constexpr int n_cons = N_CONS_MAX;
 
   static constexpr int n_prim = N_PRIM_MAX;
-  // The scheme's own MHD.dedner_cr (the paper's 0.03) and the largest limiter reach its B takes
-  // when MHD.field_slope_limiter_beta is automatic (Hydro.slope_limiter_beta's, up to the schema's 2).
+  // The scheme's own MHD.dedner_cr (the paper's 0.03); with MHD.field_slope_limiter_beta automatic
+  // its B takes Hydro.slope_limiter_beta's reach, uncapped.
   static constexpr double dedner_cr = 0.03;
-  static constexpr double field_reach_max = 2.0;
+  static constexpr double field_reach_max = std::numeric_limits<double>::infinity();
 
   // The field in the face frame, and HLLD (Miyoshi & Kusano 2005) to solve for the flux.
   static void face_field(const double* w, const double* n, const double* t1, const double* t2, riemann::FaceState& s) {

@@ -4,6 +4,7 @@
 // which scheme runs, and a hydro run compiles to code without any magnetic term.
 #include <array>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/particles.hpp"
@@ -24,7 +25,7 @@ struct None : NoPasses {
   static constexpr int n_prim = N_PRIM_HYDRO;
   // The scheme's own MHD.dedner_cr and cap on B's limiter reach (no field: neither is read).
   static constexpr double dedner_cr = 0.03;
-  static constexpr double field_reach_max = 2.0;
+  static constexpr double field_reach_max = std::numeric_limits<double>::infinity();
   template <int Dim>
   static constexpr int n_extra() {
     return 0;
