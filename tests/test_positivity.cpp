@@ -73,6 +73,8 @@ TEST_CASE("vp's strong-field blast stays off the floor and point-symmetric", "[r
   const Outcome total = run("mhd_blast_2d", with({"MHD.scheme=vp", "MHD.vp_energy=total"}), 0.5, 0.75);
   const Outcome total_bare =
       run("mhd_blast_2d", with({"MHD.scheme=vp", "MHD.vp_energy=total", "Hydro.dual_energy=0"}), 0.5, 0.75);
+  const Outcome vp_exact =
+      run("mhd_blast_2d", with({"MHD.scheme=vp", "Runtime.order_independent_sums=true"}), 0.5, 0.75);
   WARN("blast 32^2 B0=30 t=0.1: floored max vp "
        << vp.floored_max << " (switch off " << vp_bare.floored_max << "; total energy " << total.floored_max
        << ", switch off " << total_bare.floored_max << "), direct " << direct.floored_max << "; switched vp "
@@ -92,11 +94,15 @@ TEST_CASE("vp's strong-field blast stays off the floor and point-symmetric", "[r
   CHECK(vp.floored_max == 0);
   CHECK(vp.switched_max > 0);  // and it is the switch that keeps them off
   CHECK(vp.floored_max <= direct.floored_max);
-  // Symmetric to round-off, to direct's level (measured 4.8e-13, direct 3.2e-13; with the total
-  // energy 5.2e-11); stored from the box's corner the positions gave 4.2e-12 and 9.7e-13.
+  // Symmetric to round-off (measured 4.8e-13, direct 3.2e-13; with the total energy 5.2e-11);
+  // stored from the box's corner the positions gave 4.2e-12 and 9.7e-13. How far the flow
+  // amplifies the summation order's rounding is chaotic (vp's over direct's moved from 0.7 to
+  // 5.4 with Kernel.h_tolerance alone), so that the scheme itself is symmetric is tested with
+  // order-independent sums, where nothing is left to amplify.
   CHECK(vp.symmetry < 1e-11);
-  CHECK(vp.symmetry < 3 * direct.symmetry);
   CHECK(total.symmetry < 1e-9);
+  CHECK(vp_exact.symmetry == 0.0);
+  CHECK(vp_exact.floored_max == 0);
   // The energy moved at the kicks stays below a percent (measured 8.9e-5; the total energy with
   // the switch 2.0e-3, where E is left as the fluxes made it).
   CHECK(vp.energy_change < 0.01);

@@ -126,6 +126,10 @@ TEST_CASE("a restarted run is bitwise the uninterrupted one", "[restart][integra
   check_restart({"2D vp, individual steps", "orszag_tang_2d",
                  with(ot, {"MHD.scheme=vp", "TimeIntegration.global_step=false"}), 12, 7});
   check_restart({"2D direct MFV", "orszag_tang_2d", with(ot, {"MHD.scheme=direct", "Hydro.scheme=mfv"}), 10, 6});
+  // The compensation of what inactive particles bank outlives the step: the checkpoint keeps it.
+  check_restart(
+      {"2D vp, individual steps, order-independent sums", "orszag_tang_2d",
+       with(ot, {"MHD.scheme=vp", "TimeIntegration.global_step=false", "Runtime.order_independent_sums=true"}), 12, 7});
   check_restart({"3D cg",
                  "orszag_tang_3d",
                  {"Scene.resolution=8", "Runtime.task_size=32", "MHD.scheme=cg", "TimeIntegration.global_step=false"},

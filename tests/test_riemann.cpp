@@ -145,9 +145,41 @@ TEST_CASE("HLLC and HLLD are mirror symmetric", "[unit][riemann]") {
     }
   }
   // The solvers are written so that the mirrored problem does the same floating-point
-  // operations with flipped signs; 1e-14 allows a few ulp where the order still differs.
+  // operations with flipped signs, so the fluxes agree bit for bit: a point-symmetric scene
+  // stays symmetric only if every face does (Runtime.order_independent_sums, docs/vp.md).
   INFO("worst " << worst << " fallbacks " << fallbacks << " of 4000");
-  CHECK(worst < 1e-14);
+  CHECK(worst == 0.0);
+}
+
+TEST_CASE("A face problem that is its own mirror image exchanges exactly no mass", "[unit][riemann]") {
+  // The face between a particle and its own mirror image in a point-symmetric scene: R is L
+  // reflected, either through the face (v_n, B_n flip) or through its centre (v, B flip), with
+  // B_n = 0 as the mean of the two sides gives it. S_M is then 0 and the two sides' star
+  // fluxes agree only to rounding; the solvers take their mean (riemann/face_state.hpp, mean),
+  // so that the odd fluxes vanish bit for bit instead of leaving a face that prefers a side.
+  Rng rng;
+  const double gamma = 5.0 / 3.0;
+  int n_odd_nonzero = 0, n_rotational = 0, n = 0;
+  for (int it = 0; it < 2000; ++it) {
+    const bool mhd = it % 2 == 1;
+    const Solver solve = mhd ? hlld : hllc;
+    FaceState L = rng.state(mhd);
+    L.B[0] = 0;
+    FaceState R = mirror(L);
+    if (it % 4 >= 2)
+      for (int k = 1; k < 3; ++k) R.v[k] = -L.v[k], R.B[k] = -L.B[k];
+    n_rotational += it % 4 == 3;
+    const RiemannFlux f = solve(L, R, gamma, FaceMotion::Eulerian);
+    REQUIRE(f.ok);
+    ++n;
+    // mass and energy are odd under either reflection; so are the tangential fluxes under the
+    // reflection through the face
+    bool odd_zero = f.mass == 0.0 && f.energy == 0.0 && f.S_M == 0.0;
+    if (it % 4 < 2) odd_zero = odd_zero && f.mom[1] == 0.0 && f.mom[2] == 0.0 && f.B[1] == 0.0 && f.B[2] == 0.0;
+    n_odd_nonzero += !odd_zero;
+  }
+  INFO(n_odd_nonzero << " of " << n << " problems (" << n_rotational << " reflected through the centre with a field)");
+  CHECK(n_odd_nonzero == 0);
 }
 
 TEST_CASE("Contacts: stationary contact gives only the pressure flux - S_M follows the flow", "[unit][riemann]") {

@@ -145,6 +145,9 @@ std::vector<ParamSpec> build() {
       integer("Runtime.cell_split_size", "32", 1, 1e6, "max particles in a tree leaf"),
       integer("Runtime.task_size", "256", 1, 1e7, "target particles per top-level cell"),
       flag("Runtime.serial", "false", "run tasks one after another in a fixed order, for debugging"),
+      flag("Runtime.order_independent_sums", "false",
+           "compensated neighbour sums: the same bits in any summation order (mirror-symmetric scenes stay "
+           "symmetric), at about a fifth more run time"),
       real("Runtime.rebalance_threshold", "0.1", 0, 1e9,
            "with ranks: repartition (METIS on measured task costs) when the slowest rank's work exceeds the mean by "
            "this"),

@@ -40,6 +40,7 @@ struct Particles {
   int n_grad = N_PRIM_HYDRO;  // fields whose gradients are computed (primitives + scheme extras)
   int n_extra = 0;            // scheme fields (vector potential, Euler potentials) per particle
   int n_aux = 0;              // scheme scratch per particle (e.g. constrained-gradient sums)
+  bool compensated = false;   // Runtime.order_independent_sums: the summed arrays carry compensations
 
   std::array<std::vector<double>, 3> x, v;  // position, velocity v^{n+1/2} after the first kick
   std::vector<double> h;                    // kernel support radius (Eq. 13)
@@ -70,6 +71,10 @@ struct Particles {
   std::vector<double> dt_prev;                 // seconds the step before the current one lasted
   std::vector<std::int64_t> ti_drift;          // the tick its position refers to
   std::vector<int> min_ngb_bin;                // smallest bin among neighbours (time-step limiter)
+  // The compensations of the arrays the pair passes sum into (src/core/compensated.hpp), each
+  // as wide as its array when `compensated`, empty otherwise. pending's outlives the step.
+  std::vector<double> omega_c, domega_dh_c, T_c, grad_c, dcons_c, pending_c, rate_c;
+  std::vector<double> divB_c, divB_own_c, gradpsi_c, aux_c;
   std::vector<std::uint8_t> flags;             // bit 0: ill-conditioned E; bit 1: h hit its cap;
                                                // bit 2: active now; bit 3: first half kick pending;
                                                // bit 4: thermal energy from the entropy at the last kick
@@ -117,6 +122,18 @@ struct Particles {
     f(ti_drift, FieldInfo{"ti_drift", 1, S | H, ""});
     f(min_ngb_bin, FieldInfo{"min_ngb_bin", 1, S, ""});
     f(flags, FieldInfo{"flags", 1, S | H, ""});
+    const int c = compensated ? 1 : 0;
+    f(omega_c, FieldInfo{"omega_c", c, X, ""});
+    f(domega_dh_c, FieldInfo{"domega_dh_c", c, X, ""});
+    f(T_c, FieldInfo{"T_c", 9 * c, X, ""});
+    f(grad_c, FieldInfo{"grad_c", n_grad * 3 * c, X, ""});
+    f(dcons_c, FieldInfo{"dcons_c", n_cons * c, X, ""});
+    f(pending_c, FieldInfo{"pending_c", n_cons * c, S, ""});
+    f(rate_c, FieldInfo{"rate_c", n_cons * c, X, ""});
+    f(divB_c, FieldInfo{"divB_c", c, X, ""});
+    f(divB_own_c, FieldInfo{"divB_own_c", c, X, ""});
+    f(gradpsi_c, FieldInfo{"gradpsi_c", 3 * c, X, ""});
+    f(aux_c, FieldInfo{"aux_c", n_aux * c, X, ""});
   }
   template <class F>
   void fields(F&& f) const {

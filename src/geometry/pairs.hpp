@@ -40,7 +40,7 @@ struct PairDriver {
   inline void visit(int i, int j, const double* shift, const Mask& upd, Fn& fn) const {
     double dx[3] = {0, 0, 0}, r2 = 0;
     for (int d = 0; d < Dim; ++d) {
-      dx[d] = p.x[d][j] + shift[d] - p.x[d][i];
+      dx[d] = (p.x[d][j] - p.x[d][i]) + shift[d];
       r2 += dx[d] * dx[d];
     }
     const bool ui = upd(i), uj = upd(j);

@@ -39,6 +39,8 @@ struct PhysicsConfig {
   bool vp_induction_energy = true;   // MHD.vp_energy: induction (true) or total
   double vp_resistivity = 0;            // MHD.vp_resistivity: alpha of the sheet-restricted resistivity
   double vp_resistivity_threshold = 2;  // MHD.vp_resistivity_threshold
+  // Runtime.order_independent_sums: the pair passes' sums compensated (src/core/compensated.hpp)
+  bool order_independent_sums = false;
   double B0[3] = {0, 0, 0};  // mean field kept apart from the periodic potential (vp/ep)
   ShearingBox shear;         // the scene's shearing box, off elsewhere
   double box_lo[3] = {0, 0, 0};  // Box::lo, for what is written in the box's own coordinates

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/compensated.hpp"
 #include "core/particles.hpp"
 #include "boundary/shearing_box.hpp"
 #include "geometry/cells.hpp"
@@ -53,8 +54,10 @@ struct Passes {
         [&](int i) {
           double w, dwr, dwh;
           K.eval(0.0, p.h[i], w, dwr, dwh);
-          p.omega[i] += w;
-          p.domega_dh[i] += dwh;
+          with_sums(p.compensated, [&](auto add) {
+            add(p.omega[i], p.omega_c, i, w);
+            add(p.domega_dh[i], p.domega_dh_c, i, dwh);
+          });
         });
   }
   void density_pair(const CellPair& pr) {
@@ -63,28 +66,35 @@ struct Passes {
     });
   }
   inline void density_ij(int i, int j, double r2, bool ai, bool aj) {
+    with_sums(p.compensated, [&](auto add) { density_ij(i, j, r2, ai, aj, add); });
+  }
+  template <class Add>
+  inline void density_ij(int i, int j, double r2, bool ai, bool aj, Add add) {
     const double hi = p.h[i], hj = p.h[j];
     const double r = std::sqrt(r2);
     double w, dwr, dwh;
     if (ai && r < hi) {
       K.eval(r, hi, w, dwr, dwh);
-      p.omega[i] += w;
-      p.domega_dh[i] += dwh;
+      add(p.omega[i], p.omega_c, i, w);
+      add(p.domega_dh[i], p.domega_dh_c, i, dwh);
     }
     if (aj && r < hj) {
       K.eval(r, hj, w, dwr, dwh);
-      p.omega[j] += w;
-      p.domega_dh[j] += dwh;
+      add(p.omega[j], p.omega_c, j, w);
+      add(p.domega_dh[j], p.domega_dh_c, j, dwh);
     }
   }
 
   // omega and its h-derivative of one particle at trial support H, by a walk over the
   // neighbouring top cells (used by the ghost for particles whose h has not converged).
   void density_at(int i, double H, double& om, double& dom) const {
-    om = 0;
-    dom = 0;
+    double sum[2] = {0, 0}, comp[2] = {0, 0};  // omega, d omega / dh
     const int top = find_top(i);
-    for (const auto& [c, img] : cs.neighbours[top]) density_point_walk(i, H, c, img.dx, om, dom);
+    with_sums(p.compensated, [&](auto add) {
+      for (const auto& [c, img] : cs.neighbours[top]) density_point_walk(i, H, c, img.dx, sum, comp, add);
+    });
+    om = sum[0] + comp[0];
+    dom = sum[1] + comp[1];
   }
   int find_top(int i) const {
     // top cells are contiguous and ordered: binary search on first index
@@ -99,32 +109,38 @@ struct Passes {
     while (lo > 0 && cs.cells[lo].count == 0) --lo;
     return lo;
   }
-  void density_point_walk(int i, double H, int c, const std::array<double, 3>& sh, double& om, double& dom) const {
+  template <class Add>
+  void density_point_walk(int i, double H, int c, const std::array<double, 3>& sh, double* sum, double* comp,
+                          Add add) const {
     const Cell& C = cs.cells[c];
     if (C.count == 0) return;
     static constexpr double none[3] = {0, 0, 0};
     if (point_box_distance2<Dim>(p, i, none, C, sh.data()) >= H * H) return;
     if (!C.leaf()) {
-      for (int o = 0; o < C.n_children; ++o) density_point_walk(i, H, C.child_first + o, sh, om, dom);
+      for (int o = 0; o < C.n_children; ++o) density_point_walk(i, H, C.child_first + o, sh, sum, comp, add);
       return;
     }
     for (int j = C.first; j < C.first + C.count; ++j) {
       double r2 = 0;
       for (int d = 0; d < Dim; ++d) {
-        const double dx = p.x[d][j] + sh[d] - p.x[d][i];
+        const double dx = (p.x[d][j] - p.x[d][i]) + sh[d];
         r2 += dx * dx;
       }
       if (r2 >= H * H) continue;
       double w, dwr, dwh;
       K.eval(std::sqrt(r2), H, w, dwr, dwh);
-      om += w;
-      dom += dwh;
+      add(sum[0], comp, 0, w);
+      add(sum[1], comp, 1, dwh);
     }
   }
 
   // Safeguarded Newton iteration of Eq. 13 on h for one particle; returns iterations used.
   int converge_h(int i) {
     const double N = cfg.n_ngb;
+    if (p.compensated) {
+      fold_sum(p.omega[i], p.omega_c[i]);
+      fold_sum(p.domega_dh[i], p.domega_dh_c[i]);
+    }
     double h = p.h[i], om = p.omega[i], dom = p.domega_dh[i];
     double lo = 0, hi = 1e300;
     int it = 0;
@@ -208,43 +224,52 @@ struct Passes {
         p.gmax[j * np + f] = std::max(p.gmax[j * np + f], qi[f]);
       }
     }
-    if (ai && r < hi) {
-      const double psi = K.W(r, hi) / p.omega[i];  // psi_j(x_i)
-      accumulate_moment(i, dx, psi, qj, ej, 1.0);
-    }
-    if (aj && r < hj) {
-      const double psi = K.W(r, hj) / p.omega[j];  // psi_i(x_j)
-      accumulate_moment(j, dx, psi, qi, ei, -1.0);
-    }
+    with_sums(p.compensated, [&](auto add) {
+      if (ai && r < hi) {
+        const double psi = K.W(r, hi) / p.omega[i];  // psi_j(x_i)
+        accumulate_moment(i, dx, psi, qj, ej, 1.0, add);
+      }
+      if (aj && r < hj) {
+        const double psi = K.W(r, hj) / p.omega[j];  // psi_i(x_j)
+        accumulate_moment(j, dx, psi, qi, ei, -1.0, add);
+      }
+    });
   }
   // E_i += dx dx psi and the raw moments sum (q_j - q_i) dx psi; the T of Eq. 9 is applied in
   // the gradient ghost, once, since it does not depend on j.
-  inline void accumulate_moment(int i, const double* dx, double psi, const double* qj, const double* ej, double sign) {
-    double* E = &p.T[i * 9];
+  template <class Add>
+  inline void accumulate_moment(int i, const double* dx, double psi, const double* qj, const double* ej, double sign,
+                                Add add) {
+    const std::size_t e0 = static_cast<std::size_t>(i) * 9, g0 = static_cast<std::size_t>(i) * kGrad * 3;
+    double* E = &p.T[e0];
     for (int r = 0; r < Dim; ++r)
-      for (int s = 0; s < Dim; ++s) E[3 * r + s] += dx[r] * dx[s] * psi;
-    double* g = &p.grad[i * kGrad * 3];
+      for (int s = 0; s < Dim; ++s) add(E[3 * r + s], p.T_c, e0 + 3 * r + s, dx[r] * dx[s] * psi);
+    double* g = &p.grad[g0];
     const double* qi = &p.prim[i * kPrim];
     const double* ei = p.extra.data() + i * kExtra;
     for (int f = 0; f < kPrim; ++f) {
       const double dq = (qj[f] - qi[f]) * psi * sign;
-      for (int d = 0; d < Dim; ++d) g[3 * f + d] += dq * dx[d];
+      for (int d = 0; d < Dim; ++d) add(g[3 * f + d], p.grad_c, g0 + 3 * f + d, dq * dx[d]);
     }
     for (int f = 0; f < kExtra; ++f) {
       const double dq = (ej[f] - ei[f]) * psi * sign;
-      for (int d = 0; d < Dim; ++d) g[3 * (kPrim + f) + d] += dq * dx[d];
+      for (int d = 0; d < Dim; ++d) add(g[3 * (kPrim + f) + d], p.grad_c, g0 + 3 * (kPrim + f) + d, dq * dx[d]);
     }
   }
 
   // T = E^-1, gradients = T * moments, per-particle slope limiter (Hopkins 2015, Sec. 2.4).
   void finish_gradients(int i) {
+    const int ng = p.n_grad;
+    if (p.compensated) {
+      for (int k = 0; k < 9; ++k) fold_sum(p.T[i * 9 + k], p.T_c[i * 9 + k]);
+      for (int k = 0; k < ng * 3; ++k) fold_sum(p.grad[i * ng * 3 + k], p.grad_c[i * ng * 3 + k]);
+    }
     double E[9];
     std::copy(&p.T[i * 9], &p.T[i * 9] + 9, E);
     double cond = 0;
     const bool ok = invert_sym<Dim>(E, &p.T[i * 9], cond);
     p.cond[i] = ok ? cond : 1e300;
     p.flags[i] = static_cast<std::uint8_t>((p.flags[i] & ~1u) | ((!ok || cond > cfg.cond_max) ? 1u : 0u));
-    const int ng = p.n_grad;
     const double* T = &p.T[i * 9];
     for (int f = 0; f < ng; ++f) apply_gradient_matrix<Dim>(T, ok, &p.grad[(i * ng + f) * 3]);
     limit_gradients(i);
@@ -312,22 +337,24 @@ struct Passes {
         for (int d = 0; d < 3; ++d) Fseen[C_VBX + d] -= ff.Bn * back[d];
       Fj = Fseen;
     }
-    double* di = ai ? &p.dcons[i * nc] : &p.pending[i * nc];
-    double* dj = aj ? &p.dcons[j * nc] : &p.pending[j * nc];
-    for (int k = 0; k < nc; ++k) {
-      const double F = ff.F[k] * amag * dt_pair;
-      di[k] -= F;
-      if constexpr (Seen)
-        dj[k] += Fj[k] * amag * dt_pair;
-      else
-        dj[k] += F;
-    }
-    // The rate at this evaluation, for the predicted states and drift velocities of the step
-    // each active side starts now.
-    if (ai)
-      for (int k = 0; k < nc; ++k) p.rate[i * nc + k] -= ff.F[k] * amag;
-    if (aj)
-      for (int k = 0; k < nc; ++k) p.rate[j * nc + k] += Fj[k] * amag;
+    with_sums(p.compensated, [&](auto add) {
+      auto& si = ai ? p.dcons : p.pending;
+      auto& sj = aj ? p.dcons : p.pending;
+      auto& ci = ai ? p.dcons_c : p.pending_c;
+      auto& cj = aj ? p.dcons_c : p.pending_c;
+      const std::size_t i0 = static_cast<std::size_t>(i) * nc, j0 = static_cast<std::size_t>(j) * nc;
+      for (int k = 0; k < nc; ++k) {
+        const double F = ff.F[k] * amag * dt_pair;
+        add(si[i0 + k], ci, i0 + k, -F);
+        add(sj[j0 + k], cj, j0 + k, Seen ? Fj[k] * amag * dt_pair : F);
+      }
+      // The rate at this evaluation, for the predicted states and drift velocities of the step
+      // each active side starts now.
+      if (ai)
+        for (int k = 0; k < nc; ++k) add(p.rate[i0 + k], p.rate_c, i0 + k, -(ff.F[k] * amag));
+      if (aj)
+        for (int k = 0; k < nc; ++k) add(p.rate[j0 + k], p.rate_c, j0 + k, Fj[k] * amag);
+    });
     // Inactive particles keep the largest signal speed seen since their step began, so that a
     // shock arriving meanwhile sets their next step; waking them before their step ends is the
     // limiter's, from the neighbours' bins (src/time/bins.hpp; Saitoh & Makino 2009).

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/compensated.hpp"
 #include "hydro/dual_energy.hpp"
 #include "hydro/slopes.hpp"
 #include "mhd/direct/scheme.hpp"
@@ -136,6 +137,7 @@ struct SmoothedPotential : FieldFaces {
     }
     a[AUX_DEN] = 0;
     if constexpr (Derived::resistive) a[AUX_LAP] = a[AUX_OHM] = 0;
+    if (p.compensated) std::fill(&p.aux_c[i * p.n_aux], &p.aux_c[i * p.n_aux] + p.n_aux, 0.0);
   }
 
   // The smoothing sums of Eq. 19-20: the particle's own term, each neighbour pair, the ghost.
@@ -143,10 +145,13 @@ struct SmoothedPotential : FieldFaces {
   static void pass_self(Passes& P, const tasks::Pass& pass, int i) {
     if (pass.id == slope_pass.id) return;  // q_i - q_i = 0
     Particles& p = P.p;
-    double* ai = &p.aux[i * p.n_aux];
+    const std::size_t a0 = static_cast<std::size_t>(i) * p.n_aux;
+    double* ai = &p.aux[a0];
     const double w = (P.cfg.vp_volume_weights ? p.volume[i] : 1.0) * P.K.W(0.0, P.cfg.vp_smoothing_length * p.h[i]);
-    for (int d = 0; d < 3; ++d) ai[AUX_NUM + d] += w * ai[AUX_BD + d];
-    ai[AUX_DEN] += w;
+    with_sums(p.compensated, [&](auto add) {
+      for (int d = 0; d < 3; ++d) add(ai[AUX_NUM + d], p.aux_c, a0 + AUX_NUM + d, w * ai[AUX_BD + d]);
+      add(ai[AUX_DEN], p.aux_c, a0 + AUX_DEN, w);
+    });
   }
   template <int Dim, class Passes>
   static inline void pass_pair(Passes& P, const tasks::Pass& pass, int i, int j, const double* dx, double r2,
@@ -154,18 +159,21 @@ struct SmoothedPotential : FieldFaces {
     if (pass.id == slope_pass.id) return slope_pair<Dim>(P, i, j, dx, r2, ui, uj);
     Particles& p = P.p;
     const double r = std::sqrt(r2);
-    if (r < p.h[i] && ui) smooth_side(P, i, j, r, dx, 1.0);
-    if (r < p.h[j] && uj) smooth_side(P, j, i, r, dx, -1.0);
+    with_sums(p.compensated, [&](auto add) {
+      if (r < p.h[i] && ui) smooth_side(P, i, j, r, dx, 1.0, add);
+      if (r < p.h[j] && uj) smooth_side(P, j, i, r, dx, -1.0, add);
+    });
   }
   // One side of a smoothing pair: k's sums from its neighbour o. With MHD.vp_resistivity the
   // same kernel evaluation's W' also gives Brookshaw's (1985, Proc. Astron. Soc. Aust. 6, 207)
   // Laplacian of A_z, lap A_k = 2 sum_o V_o (A_k - A_o) W'(r, h_k) / r: exact for quadratics in
   // the continuum and summed in this one pass, where two applications of Eq. 9 would need a
   // second pass over a twice-wider stencil.
-  template <class Passes>
-  static inline void smooth_side(Passes& P, int k, int o, double r, const double* dx, double sign) {
+  template <class Passes, class Add>
+  static inline void smooth_side(Passes& P, int k, int o, double r, const double* dx, double sign, Add add) {
     Particles& p = P.p;
-    double* ak = &p.aux[k * p.n_aux];
+    const std::size_t a0 = static_cast<std::size_t>(k) * p.n_aux;
+    double* ak = &p.aux[a0];
     const double* ao = &p.aux[o * p.n_aux];
     const bool lap = Derived::resistive && P.cfg.vp_resistivity > 0;
     // The smoothing's own support; the Laplacian keeps the kernel's.
@@ -174,19 +182,23 @@ struct SmoothedPotential : FieldFaces {
     double Wh, dW = 0, dWdH;
     if (lap) P.K.eval(r, p.h[k], Wh, dW, dWdH);
     const double w = (P.cfg.vp_volume_weights ? p.volume[o] : 1.0) * W;
-    for (int d = 0; d < 3; ++d) ak[AUX_NUM + d] += w * ao[AUX_BD + d];
-    ak[AUX_DEN] += w;
+    for (int d = 0; d < 3; ++d) add(ak[AUX_NUM + d], p.aux_c, a0 + AUX_NUM + d, w * ao[AUX_BD + d]);
+    add(ak[AUX_DEN], p.aux_c, a0 + AUX_DEN, w);
     if constexpr (Derived::resistive)
       if (lap) {
-        ak[AUX_LAP] += 2 * p.volume[o] * (p.extra[k * p.n_extra + 2] - p.extra[o * p.n_extra + 2]) * dW / r;
+        add(ak[AUX_LAP], p.aux_c, a0 + AUX_LAP,
+            2 * p.volume[o] * (p.extra[k * p.n_extra + 2] - p.extra[o * p.n_extra + 2]) * dW / r);
         // and J_z = curl B_d for the Ohmic heat, as SPH takes a curl (x_k - x_o = -sign dx)
         const double f = -sign * p.volume[o] * dW / r;
-        ak[AUX_OHM] += f * ((ao[AUX_BD + 1] - ak[AUX_BD + 1]) * dx[0] - (ao[AUX_BD] - ak[AUX_BD]) * dx[1]);
+        add(ak[AUX_OHM], p.aux_c, a0 + AUX_OHM,
+            f * ((ao[AUX_BD + 1] - ak[AUX_BD + 1]) * dx[0] - (ao[AUX_BD] - ak[AUX_BD]) * dx[1]));
       }
   }
   template <int Dim, class Passes>
   static void pass_ghost(Passes& P, const tasks::Pass& pass, int i) {
     if (pass.id == slope_pass.id) return finish_slopes<Dim>(P.p, P.cfg, i);
+    if (P.p.compensated)
+      for (int k = 0; k < P.p.n_aux; ++k) fold_sum(P.p.aux[i * P.p.n_aux + k], P.p.aux_c[i * P.p.n_aux + k]);
     finish_smoothing<Dim>(P.p, P.cfg, static_cast<std::size_t>(i));
     if (P.cfg.vp_same_step_slopes) start_slopes(P.p, i);
   }
@@ -197,18 +209,21 @@ struct SmoothedPotential : FieldFaces {
     const int ng = p.n_grad, np = p.n_prim;
     for (int f : slope_fields) {
       std::fill(&p.grad[(i * ng + f) * 3], &p.grad[(i * ng + f) * 3] + 3, 0.0);
+      if (p.compensated) std::fill(&p.grad_c[(i * ng + f) * 3], &p.grad_c[(i * ng + f) * 3] + 3, 0.0);
       p.gmin[i * np + f] = p.gmax[i * np + f] = p.prim[i * np + f];
     }
   }
   template <int Dim, class Passes>
   static inline void slope_pair(Passes& P, int i, int j, const double* dx, double r2, bool ui, bool uj) {
     const double r = std::sqrt(r2);
-    if (ui) slope_side<Dim>(P, i, j, dx, r, 1.0);
-    if (uj) slope_side<Dim>(P, j, i, dx, r, -1.0);
+    with_sums(P.p.compensated, [&](auto add) {
+      if (ui) slope_side<Dim>(P, i, j, dx, r, 1.0, add);
+      if (uj) slope_side<Dim>(P, j, i, dx, r, -1.0, add);
+    });
   }
   // One side of a pair: k's moments and extrema from its neighbour o (dx points from i to j).
-  template <int Dim, class Passes>
-  static inline void slope_side(Passes& P, int k, int o, const double* dx, double r, double sign) {
+  template <int Dim, class Passes, class Add>
+  static inline void slope_side(Passes& P, int k, int o, const double* dx, double r, double sign, Add add) {
     Particles& p = P.p;
     const int ng = p.n_grad, np = p.n_prim;
     const double* qk = &p.prim[k * np];
@@ -218,7 +233,8 @@ struct SmoothedPotential : FieldFaces {
       p.gmin[k * np + f] = std::min(p.gmin[k * np + f], qo[f]);
       p.gmax[k * np + f] = std::max(p.gmax[k * np + f], qo[f]);
       const double dq = (qo[f] - qk[f]) * psi * sign;
-      for (int d = 0; d < Dim; ++d) p.grad[(k * ng + f) * 3 + d] += dq * dx[d];
+      const std::size_t g0 = (static_cast<std::size_t>(k) * ng + f) * 3;
+      for (int d = 0; d < Dim; ++d) add(p.grad[g0 + d], p.grad_c, g0 + d, dq * dx[d]);
     }
   }
   // Gradient = T * moments, then the slope limiter of the gradient pass (src/hydro/slopes.hpp).
@@ -228,6 +244,8 @@ struct SmoothedPotential : FieldFaces {
     const bool ok = p.cond[i] < 1e300;  // the gradient pass inverted E
     for (int f : slope_fields) {
       double* g = &p.grad[(i * ng + f) * 3];
+      if (p.compensated)
+        for (int d = 0; d < 3; ++d) fold_sum(g[d], p.grad_c[(i * ng + f) * 3 + d]);
       apply_gradient_matrix<Dim>(&p.T[i * 9], ok, g);
       limit_slope<Dim>(g, p.prim[i * np + f], p.gmin[i * np + f], p.gmax[i * np + f], 0.5 * p.rmax[i],
                        limiter_beta(cfg, f));

@@ -18,6 +18,7 @@ Particles empty_like(const Particles& p) {
   q.n_grad = p.n_grad;
   q.n_extra = p.n_extra;
   q.n_aux = p.n_aux;
+  q.compensated = p.compensated;
   q.resize(0);
   return q;
 }

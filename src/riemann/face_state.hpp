@@ -73,6 +73,16 @@ inline double gas_pressure(const Cons& u, double gamma) {
   return (gamma - 1.0) * (u.q[EN] - 0.5 * m2 / u.q[RHO] - 0.5 * b2);
 }
 
+// The flux of a contact at rest in the face (S_M = 0), where the star fluxes of the two sides
+// agree but for rounding: their mean, since taking one would make the face prefer a side. A
+// problem and its mirror image (L and R swapped and reflected) then get fluxes of opposite sign
+// bit for bit, and a mirror-symmetric pair exchanges exactly no mass.
+inline Cons mean(const Cons& a, const Cons& b) {
+  Cons m;
+  for (int k = 0; k < NCONS; ++k) m.q[k] = 0.5 * (a.q[k] + b.q[k]);
+  return m;
+}
+
 inline void set_flux(RiemannFlux& out, const Cons& f) {
   out.mass = f.q[RHO];
   out.energy = f.q[EN];

@@ -76,14 +76,16 @@ inline RiemannFlux hllc(const FaceState& L, const FaceState& R, double gamma, Fa
   } else if (sR <= 0.0) {
     detail::set_flux(out, fR);
   } else {
-    const bool left = sM >= 0.0;
-    const Cons& u = left ? uL : uR;
-    const Cons& a = left ? aL : aR;
-    const Cons& f = left ? fL : fR;
-    const double s = left ? sL : sR;
-    Cons g;
-    for (int k = 0; k < NCONS; ++k) g.q[k] = f.q[k] + s * (a.q[k] - u.q[k]);
-    detail::set_flux(out, g);
+    auto side_flux = [&](bool left) {
+      const Cons& u = left ? uL : uR;
+      const Cons& a = left ? aL : aR;
+      const Cons& f = left ? fL : fR;
+      const double s = left ? sL : sR;
+      Cons g;
+      for (int k = 0; k < NCONS; ++k) g.q[k] = f.q[k] + s * (a.q[k] - u.q[k]);
+      return g;
+    };
+    detail::set_flux(out, sM != 0.0 ? side_flux(sM > 0.0) : detail::mean(side_flux(true), side_flux(false)));
   }
   out.B[0] = out.B[1] = out.B[2] = 0.0;
   return out;

@@ -161,22 +161,24 @@ inline Fan hlld_fan(const FaceState& L, const FaceState& R, const Cons& uL, cons
   } else if (sR <= 0.0) {
     set_flux(out, fR);
   } else {
-    const bool left = sM >= 0.0;
-    const Cons& u = left ? uL : uR;
-    const Cons& f = left ? fL : fR;
-    const Cons& a = left ? aL : aR;
-    const Cons& c = left ? cL : cR;
-    const double S = left ? sL : sR;
-    const double Ss = left ? sLs : sRs;
-    // Between the outer and the Alfven wave (F*) or between the Alfven wave and the contact
-    // (F** = F* + S*(U** - U*)).
-    const bool outer = rotational ? (left ? Ss >= 0.0 : Ss <= 0.0) : true;
-    Cons g;
-    for (int k = 0; k < NCONS; ++k) {
-      g.q[k] = f.q[k] + S * (a.q[k] - u.q[k]);
-      if (!outer) g.q[k] += Ss * (c.q[k] - a.q[k]);
-    }
-    set_flux(out, g);
+    auto side_flux = [&](bool left) {
+      const Cons& u = left ? uL : uR;
+      const Cons& f = left ? fL : fR;
+      const Cons& a = left ? aL : aR;
+      const Cons& c = left ? cL : cR;
+      const double S = left ? sL : sR;
+      const double Ss = left ? sLs : sRs;
+      // Between the outer and the Alfven wave (F*) or between the Alfven wave and the contact
+      // (F** = F* + S*(U** - U*)).
+      const bool outer = rotational ? (left ? Ss >= 0.0 : Ss <= 0.0) : true;
+      Cons g;
+      for (int k = 0; k < NCONS; ++k) {
+        g.q[k] = f.q[k] + S * (a.q[k] - u.q[k]);
+        if (!outer) g.q[k] += Ss * (c.q[k] - a.q[k]);
+      }
+      return g;
+    };
+    set_flux(out, sM != 0.0 ? side_flux(sM > 0.0) : mean(side_flux(true), side_flux(false)));
   }
   out.B[0] = 0.0;
   return Fan::ok;

@@ -134,7 +134,8 @@ CellTally tally_cell(const Particles& p, const PhysicsConfig& cfg, int first, in
     t.v2max = std::max(t.v2max, vb2);
     // What is conserved includes the exchanges banked by inactive particles and the half kicks
     // not yet applied.
-    const double* pend = &p.pending[i * nc];
+    double pend[N_CONS_MAX];
+    for (int k = 0; k < nc; ++k) pend[k] = p.pending[i * nc + k] + (p.compensated ? p.pending_c[i * nc + k] : 0.0);
     const double half = (p.flags[i] & 8) ? 0.5 : 0.0;
     t.mass += c[C_MASS] + pend[C_MASS] + half * du[C_MASS];
     t.e_all += c[C_ENERGY] + pend[C_ENERGY] + half * du[C_ENERGY];

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/compensated.hpp"
 #include "core/particles.hpp"
 #include "hydro/config.hpp"
 #include "hydro/dual_energy.hpp"
@@ -80,6 +81,9 @@ struct Integrator {
     double* u = &p.cons[i * nc];
     const double* du = &p.dcons[i * nc];
     double* pend = &p.pending[i * nc];
+    if (p.compensated) {
+      for (int k = 0; k < nc; ++k) fold_sum(pend[k], p.pending_c[i * nc + k]);
+    }
     if (!initial)
       for (int k = 0; k < nc; ++k) u[k] += 0.5 * du[k] + pend[k];
     std::fill(pend, pend + nc, 0.0);

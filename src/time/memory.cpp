@@ -17,8 +17,9 @@ namespace {
 constexpr double startup_bytes = 4 * 24 + 16 + 4 * 8 + 80 + 16;
 
 template <int Dim, class S>
-double registry_bytes() {
+double registry_bytes(bool compensated) {
   Particles p;
+  p.compensated = compensated;
   p.n_cons = S::n_cons;
   p.n_prim = S::n_prim;
   p.n_extra = S::template n_extra<Dim>();
@@ -28,17 +29,17 @@ double registry_bytes() {
 }
 
 template <int Dim, class... S>
-double registry_bytes(const std::string& scheme, mhd::SchemeList<S...>) {
+double registry_bytes(const std::string& scheme, bool compensated, mhd::SchemeList<S...>) {
   double b = 0;
-  ((scheme == S::name ? (void)(b = registry_bytes<Dim, S>()) : (void)0), ...);
+  ((scheme == S::name ? (void)(b = registry_bytes<Dim, S>(compensated)) : (void)0), ...);
   return b;
 }
 
-double per_particle(int dim, const std::string& scheme) {
+double per_particle(int dim, const std::string& scheme, bool compensated) {
   const mhd::AllSchemes all;
-  const double b = dim == 1   ? registry_bytes<1>(scheme, all)
-                   : dim == 2 ? registry_bytes<2>(scheme, all)
-                              : registry_bytes<3>(scheme, all);
+  const double b = dim == 1   ? registry_bytes<1>(scheme, compensated, all)
+                   : dim == 2 ? registry_bytes<2>(scheme, compensated, all)
+                              : registry_bytes<3>(scheme, compensated, all);
   return b + startup_bytes;
 }
 
@@ -67,7 +68,8 @@ MemoryEstimate estimate_memory(const config::Params& prm) {
   MemoryEstimate m;
   m.particles = z.n;
   m.key = z.key;
-  m.bytes_per_particle = per_particle(z.dim, prm.get_string("MHD.scheme"));
+  m.bytes_per_particle =
+      per_particle(z.dim, prm.get_string("MHD.scheme"), prm.get_bool("Runtime.order_independent_sums"));
   m.bytes = m.particles * m.bytes_per_particle;
   const double given = prm.get_double("Runtime.max_memory");
   m.limit_given = given > 0;

@@ -68,6 +68,7 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.vp_induction_energy = prm.get_string("MHD.vp_energy") == "induction";
   c.vp_resistivity = prm.get_double("MHD.vp_resistivity");
   c.vp_resistivity_threshold = prm.get_double("MHD.vp_resistivity_threshold");
+  c.order_independent_sums = prm.get_bool("Runtime.order_independent_sums");
   return c;
 }
 

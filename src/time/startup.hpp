@@ -42,6 +42,7 @@ StartupFields load_initial_conditions(RunState& st, PhysicsConfig& cfg, const In
   p.n_extra = S::template n_extra<Dim>();
   p.n_aux = S::template n_aux<Dim>();
   p.n_grad = p.n_prim + p.n_extra;
+  p.compensated = cfg.order_independent_sums;
   p.resize(n);
   StartupFields su;
   const double gamma = cfg.gamma;

@@ -31,7 +31,11 @@ struct CG : Direct {
 
   template <int Dim>
   static void gradient_ghost(Particles& p, const PhysicsConfig&, std::size_t i) {
+    clear_aux(p, i);
+  }
+  static void clear_aux(Particles& p, std::size_t i) {
     std::fill(&p.aux[i * p.n_aux], &p.aux[i * p.n_aux] + p.n_aux, 0.0);
+    if (p.compensated) std::fill(&p.aux_c[i * p.n_aux], &p.aux_c[i * p.n_aux] + p.n_aux, 0.0);
   }
 
   template <int Dim, class Passes>
@@ -53,17 +57,19 @@ struct CG : Direct {
       }
       flux += 0.5 * (bl + br) * A[a];
     }
-    double* ai = &p.aux[i * p.n_aux];
-    double* aj = &p.aux[j * p.n_aux];
-    if (act_i) ai[AUX_D] += flux;
-    if (act_j) aj[AUX_D] -= flux;
-    // d(flux)/d(grad_b B_a) = A_a s_b / 2 with s = dx/2 from i and -dx/2 from j: the same M.
-    for (int a = 0; a < Dim; ++a)
-      for (int b = 0; b < Dim; ++b) {
-        const double m = A[a] * 0.5 * dx[b];
-        if (act_i) ai[AUX_M + 3 * a + b] += m;
-        if (act_j) aj[AUX_M + 3 * a + b] += m;
-      }
+    const std::size_t i0 = static_cast<std::size_t>(i) * p.n_aux, j0 = static_cast<std::size_t>(j) * p.n_aux;
+    with_sums(p.compensated, [&](auto add) {
+      if (act_i) add(p.aux[i0 + AUX_D], p.aux_c, i0 + AUX_D, flux);
+      if (act_j) add(p.aux[j0 + AUX_D], p.aux_c, j0 + AUX_D, -flux);
+      // d(flux)/d(grad_b B_a) = A_a s_b / 2 with s = dx/2 from i and -dx/2 from j: the same M.
+      for (int a = 0; a < Dim; ++a)
+        for (int b = 0; b < Dim; ++b) {
+          const double m = A[a] * 0.5 * dx[b];
+          const int at = AUX_M + 3 * a + b;
+          if (act_i) add(p.aux[i0 + at], p.aux_c, i0 + at, m);
+          if (act_j) add(p.aux[j0 + at], p.aux_c, j0 + at, m);
+        }
+    });
   }
 
   // Minimum-norm change of grad B that cancels the particle's share (one half) of the face
@@ -71,6 +77,8 @@ struct CG : Direct {
   template <int Dim>
   static void cg_correct(Particles& p, const PhysicsConfig& cfg, std::size_t i) {
     double* ai = &p.aux[i * p.n_aux];
+    if (p.compensated)
+      for (int k = 0; k < p.n_aux; ++k) fold_sum(ai[k], p.aux_c[i * p.n_aux + k]);
     const double D = ai[AUX_D];
     double m2 = 0;
     for (int a = 0; a < Dim; ++a)
@@ -85,7 +93,7 @@ struct CG : Direct {
       for (int a = 0; a < Dim; ++a)
         for (int b = 0; b < Dim; ++b) p.grad[(i * ng + W_BX + a) * 3 + b] += c * ai[AUX_M + 3 * a + b];
     }
-    std::fill(ai, ai + p.n_aux, 0.0);
+    clear_aux(p, i);
   }
 
   template <int Dim, class Passes>

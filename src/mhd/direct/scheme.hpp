@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "core/compensated.hpp"
 #include "core/particles.hpp"
 #include "hydro/config.hpp"
 #include "io/snapshot.hpp"
@@ -90,16 +91,18 @@ struct FieldFaces : NoPasses {
   // Eq. 14: (V div B)* and (V grad psi)*, outward from each particle.
   template <int Dim, class Face>
   static void face_sources(Particles& p, int i, int j, const double* A, double amag, const Face& f) {
-    if (p.active(i)) {
-      p.divB[i] += f.Bn * amag;
-      p.divB_own[i] += f.Bn_own * amag;
-      for (int d = 0; d < Dim; ++d) p.gradpsi[i * 3 + d] += f.psi * A[d];
-    }
-    if (p.active(j)) {
-      p.divB[j] -= f.Bn * amag;
-      p.divB_own[j] -= f.Bn_own * amag;
-      for (int d = 0; d < Dim; ++d) p.gradpsi[j * 3 + d] -= f.psi * A[d];
-    }
+    with_sums(p.compensated, [&](auto add) {
+      if (p.active(i)) {
+        add(p.divB[i], p.divB_c, i, f.Bn * amag);
+        add(p.divB_own[i], p.divB_own_c, i, f.Bn_own * amag);
+        for (int d = 0; d < Dim; ++d) add(p.gradpsi[i * 3 + d], p.gradpsi_c, i * 3 + d, f.psi * A[d]);
+      }
+      if (p.active(j)) {
+        add(p.divB[j], p.divB_c, j, -(f.Bn * amag));
+        add(p.divB_own[j], p.divB_own_c, j, -(f.Bn_own * amag));
+        for (int d = 0; d < Dim; ++d) add(p.gradpsi[j * 3 + d], p.gradpsi_c, j * 3 + d, -(f.psi * A[d]));
+      }
+    });
   }
 
   // Powell and Dedner source terms of Eq. 14, applied once the face sums are complete, into
