@@ -127,6 +127,11 @@ if args.case == "identity":
         # The bins did mix: otherwise this would not test individual steps.
         bins = [tuple(l.split()[3:5]) for l in open(os.path.join(base, "timesteps.txt")) if l[0].isdigit()]
         check(any(a != b for a, b in bins), f"{tag}: steps with more than one bin active ({len(bins)} steps)")
+    if args.scheme == "vp":  # the compensated sums: each rank folds its own particles' sums
+        sets = ["Scene.name=orszag_tang_2d", "Scene.resolution=64", "TimeIntegration.max_steps=20",
+                "MHD.scheme=vp", "Hydro.scheme=mfv", "Runtime.order_independent_sums=true"]
+        base = run("vp-sums-r1t2", 1, sets)
+        compare_runs(base, run("vp-sums-r2t1", 2, sets), "vp-mfv, order-independent sums: 2 ranks against 1")
 
 elif args.case == "conservation":
     sets = ["Scene.name=sedov_2d", "Scene.resolution=48", "TimeIntegration.max_steps=60"]
