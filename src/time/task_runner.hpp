@@ -65,7 +65,7 @@ struct TaskRunner {
     fold_sum(p.divB_own[i], p.divB_own_c[i]);
     for (int d = 0; d < 3; ++d) fold_sum(p.gradpsi[i * 3 + d], p.gradpsi_c[i * 3 + d]);
   }
-  // Restarts sum k (of width w) of particle i and its compensation.
+  // Zeroes particle i's w elements of a summed array and of its compensation.
   static void clear_sum(std::vector<double>& sum, std::vector<double>& comp, std::size_t i, std::size_t w) {
     std::fill(sum.begin() + i * w, sum.begin() + (i + 1) * w, 0.0);
     if (!comp.empty()) std::fill(comp.begin() + i * w, comp.begin() + (i + 1) * w, 0.0);
