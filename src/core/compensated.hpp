@@ -7,7 +7,9 @@
 // TAOCP vol. 2, Sec. 4.2.2, Theorem B) in a second accumulator, so that sum + compensation holds
 // the exact sum to about 2^-100 of the terms' magnitude, and the one rounding at the fold gives
 // the same double for any order, unless the exact sum falls that close to a rounding boundary.
+#include <algorithm>
 #include <cstddef>
+#include <vector>
 
 namespace vpmhd {
 
@@ -42,6 +44,19 @@ template <class F>
 inline void fold_sum(double& s, double& c) {
   s += c;
   c = 0;
+}
+
+// fold_sum over elements [first, first + n) of a summed array; nothing where the run keeps plain
+// sums (comp is empty).
+inline void fold_sums(std::vector<double>& sum, std::vector<double>& comp, std::size_t first, std::size_t n) {
+  if (comp.empty()) return;
+  for (std::size_t k = first; k < first + n; ++k) fold_sum(sum[k], comp[k]);
+}
+
+// Zeroes elements [first, first + n) of a summed array and of its compensation, if it has one.
+inline void clear_sums(std::vector<double>& sum, std::vector<double>& comp, std::size_t first, std::size_t n) {
+  std::fill(sum.begin() + first, sum.begin() + first + n, 0.0);
+  if (!comp.empty()) std::fill(comp.begin() + first, comp.begin() + first + n, 0.0);
 }
 
 }  // namespace vpmhd

@@ -137,10 +137,8 @@ struct Passes {
   // Safeguarded Newton iteration of Eq. 13 on h for one particle; returns iterations used.
   int converge_h(int i) {
     const double N = cfg.n_ngb;
-    if (p.compensated) {
-      fold_sum(p.omega[i], p.omega_c[i]);
-      fold_sum(p.domega_dh[i], p.domega_dh_c[i]);
-    }
+    fold_sums(p.omega, p.omega_c, i, 1);
+    fold_sums(p.domega_dh, p.domega_dh_c, i, 1);
     double h = p.h[i], om = p.omega[i], dom = p.domega_dh[i];
     double lo = 0, hi = 1e300;
     int it = 0;
@@ -260,10 +258,8 @@ struct Passes {
   // T = E^-1, gradients = T * moments, per-particle slope limiter (Hopkins 2015, Sec. 2.4).
   void finish_gradients(int i) {
     const int ng = p.n_grad;
-    if (p.compensated) {
-      for (int k = 0; k < 9; ++k) fold_sum(p.T[i * 9 + k], p.T_c[i * 9 + k]);
-      for (int k = 0; k < ng * 3; ++k) fold_sum(p.grad[i * ng * 3 + k], p.grad_c[i * ng * 3 + k]);
-    }
+    fold_sums(p.T, p.T_c, static_cast<std::size_t>(i) * 9, 9);
+    fold_sums(p.grad, p.grad_c, static_cast<std::size_t>(i) * ng * 3, static_cast<std::size_t>(ng) * 3);
     double E[9];
     std::copy(&p.T[i * 9], &p.T[i * 9] + 9, E);
     double cond = 0;

@@ -197,8 +197,7 @@ struct SmoothedPotential : FieldFaces {
   template <int Dim, class Passes>
   static void pass_ghost(Passes& P, const tasks::Pass& pass, int i) {
     if (pass.id == slope_pass.id) return finish_slopes<Dim>(P.p, P.cfg, i);
-    if (P.p.compensated)
-      for (int k = 0; k < P.p.n_aux; ++k) fold_sum(P.p.aux[i * P.p.n_aux + k], P.p.aux_c[i * P.p.n_aux + k]);
+    fold_sums(P.p.aux, P.p.aux_c, static_cast<std::size_t>(i) * P.p.n_aux, P.p.n_aux);
     finish_smoothing<Dim>(P.p, P.cfg, static_cast<std::size_t>(i));
     if (P.cfg.vp_same_step_slopes) start_slopes(P.p, i);
   }
@@ -208,8 +207,7 @@ struct SmoothedPotential : FieldFaces {
   static void start_slopes(Particles& p, int i) {
     const int ng = p.n_grad, np = p.n_prim;
     for (int f : slope_fields) {
-      std::fill(&p.grad[(i * ng + f) * 3], &p.grad[(i * ng + f) * 3] + 3, 0.0);
-      if (p.compensated) std::fill(&p.grad_c[(i * ng + f) * 3], &p.grad_c[(i * ng + f) * 3] + 3, 0.0);
+      clear_sums(p.grad, p.grad_c, (static_cast<std::size_t>(i) * ng + f) * 3, 3);
       p.gmin[i * np + f] = p.gmax[i * np + f] = p.prim[i * np + f];
     }
   }
@@ -244,8 +242,7 @@ struct SmoothedPotential : FieldFaces {
     const bool ok = p.cond[i] < 1e300;  // the gradient pass inverted E
     for (int f : slope_fields) {
       double* g = &p.grad[(i * ng + f) * 3];
-      if (p.compensated)
-        for (int d = 0; d < 3; ++d) fold_sum(g[d], p.grad_c[(i * ng + f) * 3 + d]);
+      fold_sums(p.grad, p.grad_c, (static_cast<std::size_t>(i) * ng + f) * 3, 3);
       apply_gradient_matrix<Dim>(&p.T[i * 9], ok, g);
       limit_slope<Dim>(g, p.prim[i * np + f], p.gmin[i * np + f], p.gmax[i * np + f], 0.5 * p.rmax[i],
                        limiter_beta(cfg, f));

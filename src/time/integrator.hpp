@@ -81,9 +81,7 @@ struct Integrator {
     double* u = &p.cons[i * nc];
     const double* du = &p.dcons[i * nc];
     double* pend = &p.pending[i * nc];
-    if (p.compensated) {
-      for (int k = 0; k < nc; ++k) fold_sum(pend[k], p.pending_c[i * nc + k]);
-    }
+    fold_sums(p.pending, p.pending_c, i * nc, nc);
     if (!initial)
       for (int k = 0; k < nc; ++k) u[k] += 0.5 * du[k] + pend[k];
     std::fill(pend, pend + nc, 0.0);

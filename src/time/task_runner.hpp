@@ -30,7 +30,7 @@ struct TaskRunner {
       case Shape::ghost: ghost(P, *t.type.pass, t.ci); break;
       case Shape::end_flux:
         P.for_particles(t.ci, [&](int i) {
-          if (p.compensated) fold_flux_sums(i);
+          fold_flux_sums(i);
           S::template end_flux<Dim>(p, cfg, i, P.dt_own(i), &p.dcons[i * p.n_cons]);
           S::template end_flux<Dim>(p, cfg, i, 1.0, &p.rate[i * p.n_cons]);
         });
@@ -55,20 +55,13 @@ struct TaskRunner {
 
  private:
   // The flux pass's sums of particle i are complete once its cell's flux tasks are done.
-  void fold_flux_sums(int i) {
-    const int nc = p.n_cons;
-    for (int k = 0; k < nc; ++k) {
-      fold_sum(p.dcons[i * nc + k], p.dcons_c[i * nc + k]);
-      fold_sum(p.rate[i * nc + k], p.rate_c[i * nc + k]);
-    }
-    fold_sum(p.divB[i], p.divB_c[i]);
-    fold_sum(p.divB_own[i], p.divB_own_c[i]);
-    for (int d = 0; d < 3; ++d) fold_sum(p.gradpsi[i * 3 + d], p.gradpsi_c[i * 3 + d]);
-  }
-  // Zeroes particle i's w elements of a summed array and of its compensation.
-  static void clear_sum(std::vector<double>& sum, std::vector<double>& comp, std::size_t i, std::size_t w) {
-    std::fill(sum.begin() + i * w, sum.begin() + (i + 1) * w, 0.0);
-    if (!comp.empty()) std::fill(comp.begin() + i * w, comp.begin() + (i + 1) * w, 0.0);
+  void fold_flux_sums(std::size_t i) {
+    const std::size_t nc = static_cast<std::size_t>(p.n_cons);
+    fold_sums(p.dcons, p.dcons_c, i * nc, nc);
+    fold_sums(p.rate, p.rate_c, i * nc, nc);
+    fold_sums(p.divB, p.divB_c, i, 1);
+    fold_sums(p.divB_own, p.divB_own_c, i, 1);
+    fold_sums(p.gradpsi, p.gradpsi_c, i * 3, 3);
   }
 
   // The shearing box's Coriolis and tidal terms enter the exchange and the rate as the fluxes do.
@@ -122,8 +115,8 @@ struct TaskRunner {
       I.drift(i, P.ti_now, P.tick);
       if (p.active(i)) {
         if (!P.initial) predict_h(P, i);
-        clear_sum(p.omega, p.omega_c, i, 1);
-        clear_sum(p.domega_dh, p.domega_dh_c, i, 1);
+        clear_sums(p.omega, p.omega_c, i, 1);
+        clear_sums(p.domega_dh, p.domega_dh_c, i, 1);
       } else {
         predicted_primitives(P, I, i, p.volume[i]);
       }
@@ -157,8 +150,8 @@ struct TaskRunner {
       const double V = 1.0 / p.omega[i];
       p.volume[i] = V;
       predicted_primitives(P, I, i, V);
-      clear_sum(p.T, p.T_c, i, 9);
-      clear_sum(p.grad, p.grad_c, i, ng * 3);
+      clear_sums(p.T, p.T_c, i * 9, 9);
+      clear_sums(p.grad, p.grad_c, i * ng * 3, ng * 3);
       p.rmax[i] = 0;
       const int np = p.n_prim;
       for (int f = 0; f < np; ++f) p.gmin[i * np + f] = p.gmax[i * np + f] = p.prim[i * np + f];
@@ -183,12 +176,12 @@ struct TaskRunner {
     P.for_particles(c, [&](int i) {
       P.finish_gradients(i);
       S::template gradient_ghost<Dim>(p, cfg, i);
-      clear_sum(p.dcons, p.dcons_c, i, nc);
-      clear_sum(p.rate, p.rate_c, i, nc);
+      clear_sums(p.dcons, p.dcons_c, i * nc, nc);
+      clear_sums(p.rate, p.rate_c, i * nc, nc);
       p.vsig[i] = 0;
-      clear_sum(p.divB, p.divB_c, i, 1);
-      clear_sum(p.divB_own, p.divB_own_c, i, 1);
-      clear_sum(p.gradpsi, p.gradpsi_c, i, 3);
+      clear_sums(p.divB, p.divB_c, i, 1);
+      clear_sums(p.divB_own, p.divB_own_c, i, 1);
+      clear_sums(p.gradpsi, p.gradpsi_c, i * 3, 3);
     });
   }
 

@@ -31,11 +31,7 @@ struct CG : Direct {
 
   template <int Dim>
   static void gradient_ghost(Particles& p, const PhysicsConfig&, std::size_t i) {
-    clear_aux(p, i);
-  }
-  static void clear_aux(Particles& p, std::size_t i) {
-    std::fill(&p.aux[i * p.n_aux], &p.aux[i * p.n_aux] + p.n_aux, 0.0);
-    if (p.compensated) std::fill(&p.aux_c[i * p.n_aux], &p.aux_c[i * p.n_aux] + p.n_aux, 0.0);
+    clear_sums(p.aux, p.aux_c, i * p.n_aux, p.n_aux);
   }
 
   template <int Dim, class Passes>
@@ -76,9 +72,8 @@ struct CG : Direct {
   // divergence, relaxed by one half because the neighbours correct the same faces.
   template <int Dim>
   static void cg_correct(Particles& p, const PhysicsConfig& cfg, std::size_t i) {
+    fold_sums(p.aux, p.aux_c, i * p.n_aux, p.n_aux);
     double* ai = &p.aux[i * p.n_aux];
-    if (p.compensated)
-      for (int k = 0; k < p.n_aux; ++k) fold_sum(ai[k], p.aux_c[i * p.n_aux + k]);
     const double D = ai[AUX_D];
     double m2 = 0;
     for (int a = 0; a < Dim; ++a)
@@ -93,7 +88,7 @@ struct CG : Direct {
       for (int a = 0; a < Dim; ++a)
         for (int b = 0; b < Dim; ++b) p.grad[(i * ng + W_BX + a) * 3 + b] += c * ai[AUX_M + 3 * a + b];
     }
-    clear_aux(p, i);
+    clear_sums(p.aux, p.aux_c, i * p.n_aux, p.n_aux);
   }
 
   template <int Dim, class Passes>
