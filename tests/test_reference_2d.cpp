@@ -136,6 +136,41 @@ TEST_CASE("2D reference: Orszag-Tang stays point-symmetric and conservative", "[
   CHECK(drift < 1e-13);  // 4096 cells x 200 steps of rounded flux differences ~ 1e-16 each
 }
 
+// Options::eta: a static field B_y = b sin(k x) (through A_z, so by constrained transport) beside
+// B_z = b cos(k y) (a cell variable, through its face fluxes), at beta 2e4, decays by diffusion:
+// each as exp(-eta k^2 t), so the field energy as exp(-2 eta k^2 t), while the resistive
+// Poynting flux keeps the total energy. The centred differences' error is second order,
+// (k dx)^2 / 12 of the rate: 3.2e-3 at 32 cells, 8e-4 at 64.
+TEST_CASE("2D reference: a uniform resistivity decays B at the diffusion rate and conserves energy",
+          "[validation][reference]") {
+  const double b = 1e-2, k = 2 * M_PI, eta = 1e-2, t = 0.5;
+  double err[2];
+  for (int r = 0; r < 2; ++r) {
+    const int n = r == 0 ? 32 : 64;
+    r2::Scene2D s;
+    s.name = "decay", s.nx = s.ny = n;
+    s.cell = [&](double, double y) { return r2::Prim{1, 0, 0, 0, 1, 0, 0, b * std::cos(k * y)}; };
+    s.az = [&](double x, double) { return b / k * std::cos(k * x); };
+    r2::Grid2D g = r2::make_grid(s);
+    auto energies = [&] {
+      double em = 0, e = 0;
+      for (const auto& u : g.U) em += 0.5 * (u[5] * u[5] + u[6] * u[6] + u[7] * u[7]), e += u[4];
+      return std::pair{em, e};
+    };
+    const auto [em0, e0] = energies();
+    r2::Options opt;
+    opt.eta = eta;
+    r2::run(g, t, opt);
+    const auto [em1, e1] = energies();
+    const double rate = -std::log(em1 / em0) / (2 * t * eta * k * k);
+    err[r] = std::fabs(rate - 1);
+    WARN(n << "^2: field energy decay rate over 2 eta k^2 " << rate << ", total energy change " << (e1 - e0) / e0);
+    CHECK(std::fabs(e1 - e0) < 1e-13 * e0);
+    CHECK(err[r] < 2 * (k / n) * (k / n) / 12);
+  }
+  CHECK(err[1] < 0.4 * err[0]);  // second order: a quarter, with room
+}
+
 TEST_CASE("2D reference: 2D Brio-Wu is one-dimensional and agrees with the 1D solver", "[validation][reference]") {
   r2::Grid2D g = r2::make_grid(r2::make_scene("brio_wu", {128}));  // 512 x 32 cells
   r2::run(g, 0.2);

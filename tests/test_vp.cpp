@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "harness.hpp"
+#include "io/snapshot.hpp"
 #include "time/simulation.hpp"
 
 using namespace vpmhd;
@@ -384,7 +385,62 @@ TEST_CASE("the sheet-restricted resistivity removes field energy, conserves, kee
   CHECK(de_ind < 2e-3);    // measured 6e-4, against 5.8e-3 with no heat: the heat is the field's loss
 }
 
-TEST_CASE("the sheet-restricted resistivity is refused where it is not defined", "[unit][vp]") {
+namespace {
+
+// A static sine field B_y = b sin(k x) on an n x n lattice of the unit box, A_z = (b / k) cos(k x),
+// at beta 2e4 (its pressure gradient drives no flow worth measuring), written as an IC file;
+// with MHD.resistivity = eta its field energy decays as exp(-2 eta k^2 t). Returns the measured
+// decay rate over t = 0.5 in units of eta k^2.
+double resistive_decay_rate(int n, double eta) {
+  const double b = 1e-2, k = 2 * M_PI, P = 1.0, gamma = 5.0 / 3.0;
+  const std::size_t N = static_cast<std::size_t>(n) * n;
+  io::SnapshotHeader h;
+  h.dimension = 2;
+  h.npart = static_cast<long long>(N);
+  auto make = [&](const char* name, std::size_t cols) {
+    return io::Dataset{name, N, cols, std::vector<double>(N * cols, 0.0), {}};
+  };
+  io::Dataset X = make("Coordinates", 3), V = make("Velocities", 3), M = make("Masses", 1), R = make("Density", 1),
+              U = make("InternalEnergy", 1), A = make("VectorPotential", 3), ID = make("ParticleIDs", 1);
+  for (std::size_t i = 0; i < N; ++i) {
+    const double x = (static_cast<double>(i % n) + 0.5) / n, y = (static_cast<double>(i / n) + 0.5) / n;
+    X.f[3 * i] = x;
+    X.f[3 * i + 1] = y;
+    ID.f[i] = static_cast<double>(i + 1);
+    M.f[i] = 1.0 / static_cast<double>(N);
+    R.f[i] = 1;
+    U.f[i] = P / (gamma - 1);
+    A.f[3 * i + 2] = b / k * std::cos(k * x);
+  }
+  ID.i.assign(ID.f.begin(), ID.f.end());
+  ID.f.clear();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("vpmhd_decay_" + std::to_string(::getpid()) + ".hdf5")).string();
+  io::write_snapshot(path, h, {X, V, M, R, U, A, ID}, {});
+  auto sim = test::quiet_sim("ic_file", {"Scene.ic_file=" + path, "MHD.scheme=vp", "Hydro.gamma=1.6666666666666667",
+                                         "MHD.resistivity=" + std::to_string(eta), "TimeIntegration.time_end=0.5"});
+  sim->initialise();
+  std::filesystem::remove(path);
+  const double e0 = sim->totals().e_mag;
+  while (sim->step()) {}
+  return -std::log(sim->totals().e_mag / e0) / (2 * 0.5 * eta * k * k);
+}
+
+}  // namespace
+
+// MHD.resistivity: DA_z/Dt = eta lap A_z with Brookshaw's Laplacian. On a lattice its kernel
+// sums miss the continuum's normalisation at a fixed neighbour number by a few per mille, an
+// error that does not fall with resolution (measured: 0.9999 at 32^2, 1.0032 at 64^2, 1.0039 at
+// 128^2); 1 % is three times that.
+TEST_CASE("a uniform resistivity decays a sine field at the diffusion rate", "[regression][vp]") {
+  for (int n : {32, 64}) {
+    const double rate = resistive_decay_rate(n, 1e-2);
+    WARN(n << "^2: field energy decay rate over 2 eta k^2: " << rate);
+    CHECK(std::fabs(rate - 1) < 0.01);
+  }
+}
+
+TEST_CASE("the resistivities are refused where they are not defined", "[unit][vp]") {
   auto msg = [](const std::string& scene, std::vector<std::string> sets) {
     try {
       auto sim = test::quiet_sim(scene, std::move(sets));
@@ -397,4 +453,8 @@ TEST_CASE("the sheet-restricted resistivity is refused where it is not defined",
             .find("MHD.scheme=vp in 2D") != std::string::npos);
   CHECK(msg("mri_2d", {"Scene.resolution=16", "MHD.vp_resistivity=0.1"}).find("shearing box") != std::string::npos);
   CHECK(msg("orszag_tang_2d", {"Scene.resolution=16", "MHD.scheme=vp", "MHD.vp_resistivity=0.1"}).empty());
+  CHECK(msg("orszag_tang_2d", {"Scene.resolution=16", "MHD.scheme=cg", "MHD.resistivity=1e-3"})
+            .find("MHD.resistivity: allowed only with MHD.scheme=vp in 2D") != std::string::npos);
+  CHECK(msg("mri_2d", {"Scene.resolution=16", "MHD.resistivity=1e-3"}).find("MHD.resistivity") != std::string::npos);
+  CHECK(msg("orszag_tang_2d", {"Scene.resolution=16", "MHD.scheme=vp", "MHD.resistivity=1e-3"}).empty());
 }

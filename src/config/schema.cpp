@@ -97,6 +97,8 @@ std::vector<ParamSpec> build() {
            "alpha of a resistivity on A_z restricted to current sheets, eta = alpha s c_f L / 2 (vp in 2D; 0: off)"),
       real("MHD.vp_resistivity_threshold", "2", 0, 1000,
            "the sheet switch s ramps from 0 where L |lap A_z| / |B| is this to 1 two above it"),
+      real("MHD.resistivity", "0", 0, 1,
+           "a uniform resistivity eta on A_z, DA_z/Dt = eta lap A_z, with its Ohmic heat (vp in 2D; 0: off)"),
       reals("MHD.B0", "[]", -inf, inf, "mean field kept apart from A' for vp in periodic boxes; [] = scene default"),
 
       // ShearingBox

@@ -39,6 +39,8 @@ struct PhysicsConfig {
   bool vp_induction_energy = true;   // MHD.vp_energy: induction (true) or total
   double vp_resistivity = 0;            // MHD.vp_resistivity: alpha of the sheet-restricted resistivity
   double vp_resistivity_threshold = 2;  // MHD.vp_resistivity_threshold
+  double resistivity = 0;               // MHD.resistivity: a uniform eta on A_z (vp in 2D)
+  bool resistive() const { return vp_resistivity > 0 || resistivity > 0; }
   // Runtime.order_independent_sums: the pair passes' sums compensated (src/core/compensated.hpp)
   bool order_independent_sums = false;
   double B0[3] = {0, 0, 0};  // mean field kept apart from the periodic potential (vp/ep)

@@ -41,7 +41,7 @@ struct SmoothedPotential : FieldFaces {
   // always follows from the potentials.
   static constexpr int n_cons = N_CONS_MAX;
 
-  // (With MHD.vp_resistivity the pairs also read A_z and sum its Laplacian, which the ghost
+  // (With a resistivity on A_z the pairs also read A_z and sum its Laplacian, which the ghost
   // turns into the rate the next drifts apply.)
   static constexpr tasks::Pass smooth_pass{100,
                                            "vp_smooth",
@@ -164,7 +164,7 @@ struct SmoothedPotential : FieldFaces {
       if (r < p.h[j] && uj) smooth_side(P, j, i, r, dx, -1.0, add);
     });
   }
-  // One side of a smoothing pair: k's sums from its neighbour o. With MHD.vp_resistivity the
+  // One side of a smoothing pair: k's sums from its neighbour o. With a resistivity the
   // same kernel evaluation's W' also gives Brookshaw's (1985, Proc. Astron. Soc. Aust. 6, 207)
   // Laplacian of A_z, lap A_k = 2 sum_o V_o (A_k - A_o) W'(r, h_k) / r: exact for quadratics in
   // the continuum and summed in this one pass, where two applications of Eq. 9 would need a
@@ -175,7 +175,7 @@ struct SmoothedPotential : FieldFaces {
     const std::size_t a0 = static_cast<std::size_t>(k) * p.n_aux;
     double* ak = &p.aux[a0];
     const double* ao = &p.aux[o * p.n_aux];
-    const bool lap = Derived::resistive && P.cfg.vp_resistivity > 0;
+    const bool lap = Derived::resistive && P.cfg.resistive();
     // The smoothing's own support; the Laplacian keeps the kernel's.
     const double hs = P.cfg.vp_smoothing_length * p.h[k];
     const double W = r < hs ? P.K.W(r, hs) : 0.0;
@@ -266,7 +266,7 @@ struct SmoothedPotential : FieldFaces {
     const double u = thermal_energy(uE, 0.5 * v2 + em, p.entropy[i], w[W_RHO], cfg);
     w[W_P] = (cfg.gamma - 1.0) * w[W_RHO] * u;
     if constexpr (Derived::resistive)
-      if (cfg.vp_resistivity > 0) {
+      if (cfg.resistive()) {
         const double cf = std::sqrt((cfg.gamma * w[W_P] + b2) / w[W_RHO]);
         const double eta = sheet_resistivity<Dim>(p, cfg, i, std::sqrt(b2), cf, a[AUX_LAP]);
         a[AUX_OHM] = p.volume[i] * eta * a[AUX_OHM] * a[AUX_OHM];
@@ -276,17 +276,18 @@ struct SmoothedPotential : FieldFaces {
 
   // eta = alpha s c_f L / 2 (the artificial resistivity of SPMHD, Price 2012, J. Comput. Phys.
   // 231, 759, Sec. 6, and Tricco & Price 2013, MNRAS 436, 2810, with the particle's fast speed
-  // c_f of the state just smoothed as the signal speed), with a switch s that acts only on current sheets: L |lap A_z| / |B| is
-  // L |J| / |B|, about half a jump's relative size at a shock resolved over two particles, and
-  // large only where the field reverses over a particle, at a null or along a sheet. It ramps s
-  // from 0 at the threshold to 1 two above it (docs/vp.md, "The Orszag-Tang centre").
+  // c_f of the state just smoothed as the signal speed), with a switch s that acts only on current sheets: L |lap A_z|
+  // / |B| is L |J| / |B|, about half a jump's relative size at a shock resolved over two particles, and large only
+  // where the field reverses over a particle, at a null or along a sheet. It ramps s from 0 at the threshold to 1 two
+  // above it (docs/vp.md, "The Orszag-Tang centre"). A uniform MHD.resistivity adds to it: a physical eta, whose
+  // solution a mesh code converges to too.
   template <int Dim>
   static double sheet_resistivity(const Particles& p, const PhysicsConfig& cfg, std::size_t i, double absB,
                                   double cf, double lap) {
     const double L = effective_size<Dim>(p.volume[i]);
     const double x = L * std::fabs(lap) / std::max(absB, 1e-300);
     const double s = std::clamp(0.5 * (x - cfg.vp_resistivity_threshold), 0.0, 1.0);
-    return 0.5 * cfg.vp_resistivity * s * cf * L;
+    return cfg.resistivity + 0.5 * cfg.vp_resistivity * s * cf * L;
   }
 
   // Powell's momentum and energy terms as for direct. B is rebuilt from the potentials every
@@ -317,7 +318,7 @@ struct SmoothedPotential : FieldFaces {
     // (alpha 0.1, t = 0.5) that heat is 1.1 times the energy the field loses, Brookshaw's
     // Laplacian's 2.6 times (it sees the particle-scale roughness of A that B does not).
     if constexpr (Derived::resistive)
-      if (cfg.vp_resistivity > 0 && cfg.vp_induction_energy) du[C_ENERGY] += dt * p.aux[i * p.n_aux + AUX_OHM];
+      if (cfg.resistive() && cfg.vp_induction_energy) du[C_ENERGY] += dt * p.aux[i * p.n_aux + AUX_OHM];
   }
 
   // MHD.vp_energy: induction. The fluxes moved E as if the particle's field were the one they

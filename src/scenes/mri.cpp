@@ -31,6 +31,8 @@ ShearingBox scene_shearing_box(const config::Params& prm) {
     throw config::ParamError("MHD.scheme=ep: the Euler potentials are not available in the shearing box");
   if (prm.get_double("MHD.vp_resistivity") > 0)
     throw config::ParamError("MHD.vp_resistivity: not available in the shearing box (0 turns it off)");
+  if (prm.get_double("MHD.resistivity") > 0)
+    throw config::ParamError("MHD.resistivity: not available in the shearing box (0 turns it off)");
   ShearingBox sb;
   sb.on = true;
   sb.q = 1.5;

@@ -68,6 +68,7 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   c.vp_induction_energy = prm.get_string("MHD.vp_energy") == "induction";
   c.vp_resistivity = prm.get_double("MHD.vp_resistivity");
   c.vp_resistivity_threshold = prm.get_double("MHD.vp_resistivity_threshold");
+  c.resistivity = prm.get_double("MHD.resistivity");
   c.order_independent_sums = prm.get_bool("Runtime.order_independent_sums");
   return c;
 }
@@ -78,6 +79,8 @@ std::unique_ptr<Simulation> make_engine(const config::Params& prm, InitialCondit
                                         const std::string& scheme) {
   if (prm.get_double("MHD.vp_resistivity") > 0 && (scheme != "vp" || ic.box.dim != 2))
     throw config::ParamError("MHD.vp_resistivity: allowed only with MHD.scheme=vp in 2D (0 turns it off)");
+  if (prm.get_double("MHD.resistivity") > 0 && (scheme != "vp" || ic.box.dim != 2))
+    throw config::ParamError("MHD.resistivity: allowed only with MHD.scheme=vp in 2D (0 turns it off)");
   switch (ic.box.dim) {
     case 1: return make_engine_1d(prm, std::move(ic), opts, scheme);
     case 2: return make_engine_2d(prm, std::move(ic), opts, scheme);

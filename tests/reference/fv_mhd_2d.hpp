@@ -1,5 +1,6 @@
 #pragma once
-// The independent 2D mesh reference of vpmhd: ideal MHD on a uniform periodic Cartesian grid.
+// The independent 2D mesh reference of vpmhd: ideal MHD on a uniform periodic Cartesian grid,
+// with an optional uniform resistivity eta (Options::eta).
 //  - Integrator: the van Leer predictor-corrector "VL2" of Stone & Gardiner (2009), New Astron.
 //    14, 139, Sec. 2 (steps 1-6): a first-order half step, then the full step from the half-step
 //    state with PLM reconstruction of the primitive variables (fv_grid_2d.hpp).
@@ -9,7 +10,8 @@
 //    eqs. (41) and (50): the face E_z integrated to the corner along gradients upwinded by the
 //    mass flux. The discrete div B (GS05 eq. 7) therefore stays at round-off.
 // dt = cfl / max_cells max((|vx| + c_fx)/dx, (|vy| + c_fy)/dy); VL2 is stable for cfl <= 0.5 in
-// 2D (SG09 Sec. 2), 0.4 by default. Rows run in parallel (oneTBB); each output element has one
+// 2D (SG09 Sec. 2), 0.4 by default; with eta also dt <= cfl min(dx, dy)^2 / (2 eta), the explicit
+// diffusion bound. Rows run in parallel (oneTBB); each output element has one
 // writer and reductions are taken over per-row values in order, so threads do not change results.
 #include <tbb/parallel_for.h>
 
@@ -29,6 +31,10 @@ struct Options {
   // beta ~ 1e-3 (mhd_blast_2d --B0 10) the truncation error of the magnetic energy exceeds the
   // thermal energy near the shock and a floor is the usual remedy (e.g. Athena's).
   double p_floor = 0.0;
+  // Uniform resistivity: E = -v x B + eta J in the corner E_z (CT keeps div B = 0) and the
+  // fluxes of B_z, and the Poynting flux eta J x B in the energy, so that the field energy it
+  // removes is heat and E stays conserved. 0 (the default) is ideal MHD.
+  double eta = 0.0;
 };
 
 namespace fv2d_detail {
@@ -38,6 +44,7 @@ struct Work {
   std::vector<FaceW> Rxm, Rxp, Rym, Ryp;  // reconstructed states at a cell's low/high faces
   std::vector<Cons> Fx, Fy;          // fluxes through face x_{i-1/2} and y_{j-1/2} of cell (i, j)
   std::vector<double> Ecc, Ez;       // E_z at cell centres and at corners (x_{i-1/2}, y_{j-1/2})
+  std::vector<double> Jz;            // J_z at the corners (resistive runs)
   std::vector<Cons> Uh, Un;          // half-step state, the corrector's result
   std::vector<double> bxh, byh, bxn, byn;
   std::vector<char> low;             // cells the corrector reconstructs at first order
@@ -115,6 +122,35 @@ inline void corner_emf(const Grid2D& g, Work& w) {
       const double dx_e = upwind(w.Fy[c][0], w.Ecc[s] - ex_s, w.Ecc[c] - ex_n);
       const double dx_w = upwind(w.Fy[w_][0], ex_s - w.Ecc[sw], ex_n - w.Ecc[w_]);
       w.Ez[c] = 0.25 * (ex_n + ex_s + ey_e + ey_w) + 0.25 * (dy_s - dy_n + dx_w - dx_e);
+    }
+  });
+}
+
+// The resistive terms of E = -v x B + eta J, added to the ideal fluxes of one stage. J_z at the
+// corner (x_{i-1/2}, y_{j-1/2}) is the discrete curl of the face fields around it (the one CT's
+// update takes), J_x, J_y at the faces the centred differences of B_z; B at a face is the mean of
+// the two cells'.
+inline void resistive_fluxes(const Grid2D& g, const std::vector<double>& bx, const std::vector<double>& by, double eta,
+                             Work& w) {
+  rows(g, [&](int j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const int c = j * g.nx + i;
+      w.Jz[c] = (by[c] - by[g.at(i - 1, j)]) / g.dx - (bx[c] - bx[g.at(i, j - 1)]) / g.dy;
+    }
+  });
+  rows(g, [&](int j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const int c = j * g.nx + i, im = g.at(i - 1, j), s = g.at(i, j - 1);
+      const Prim &q = w.W[c], &qw = w.W[im], &qs = w.W[s];
+      w.Ez[c] += eta * w.Jz[c];
+      // x-face x_{i-1/2}: E_y = eta J_y is B_z's flux, S_x = eta (J_y B_z - J_z B_y) the energy's.
+      const double jy = -(q.Bz - qw.Bz) / g.dx, jzx = 0.5 * (w.Jz[c] + w.Jz[g.at(i, j + 1)]);
+      w.Fx[c][7] += eta * jy;
+      w.Fx[c][4] += eta * (jy * 0.5 * (q.Bz + qw.Bz) - jzx * 0.5 * (q.By + qw.By));
+      // y-face y_{j-1/2}: -E_x = -eta J_x for B_z, S_y = eta (J_z B_x - J_x B_z).
+      const double jx = (q.Bz - qs.Bz) / g.dy, jzy = 0.5 * (w.Jz[c] + w.Jz[g.at(i + 1, j)]);
+      w.Fy[c][7] -= eta * jx;
+      w.Fy[c][4] += eta * (jzy * 0.5 * (q.Bx + qs.Bx) - jx * 0.5 * (q.Bz + qs.Bz));
     }
   });
 }
@@ -206,7 +242,7 @@ inline long run(Grid2D& g, double t_end, const Options& opt = {}) {
   const int n = g.nx * g.ny;
   Work w;
   w.Rxm.resize(n), w.Rxp.resize(n), w.Rym.resize(n), w.Ryp.resize(n);
-  w.W.resize(n), w.Fx.resize(n), w.Fy.resize(n), w.Ecc.resize(n), w.Ez.resize(n);
+  w.W.resize(n), w.Fx.resize(n), w.Fy.resize(n), w.Ecc.resize(n), w.Ez.resize(n), w.Jz.resize(n);
   w.Uh.resize(n), w.bxh.resize(n), w.byh.resize(n), w.Un.resize(n), w.bxn.resize(n), w.byn.resize(n);
   w.low.assign(n, 0);
   w.fallbacks.assign(g.ny, 0);
@@ -216,11 +252,13 @@ inline long run(Grid2D& g, double t_end, const Options& opt = {}) {
     primitives(g, g.U, w);
     check_state(g, w);
     double dt = opt.cfl / max_signal_rate(g, w);
+    if (opt.eta > 0) dt = std::min(dt, opt.cfl * std::min(g.dx * g.dx, g.dy * g.dy) / (2.0 * opt.eta));
     if (g.t + dt >= t_end * (1.0 - 1e-14)) dt = t_end - g.t;
     // Predictor: first-order fluxes of U^n, half a step (SG09 steps 1-3).
     std::fill(w.low.begin(), w.low.end(), 0);
     face_fluxes(g, g.bx, g.by, false, opt.limiter, w);
     corner_emf(g, w);
+    if (opt.eta > 0) resistive_fluxes(g, g.bx, g.by, opt.eta, w);
     update(g, g.U, g.bx, g.by, 0.5 * dt, w, w.Uh, w.bxh, w.byh);
     floor_pressure(g, w.Uh, opt.p_floor, w);
     // Corrector: PLM fluxes of U^{n+1/2}, the full step from U^n (SG09 steps 4-6). Cells it
@@ -230,6 +268,7 @@ inline long run(Grid2D& g, double t_end, const Options& opt = {}) {
     for (int attempt = 0; attempt < 3; ++attempt) {
       face_fluxes(g, w.bxh, w.byh, true, opt.limiter, w);
       corner_emf(g, w);
+      if (opt.eta > 0) resistive_fluxes(g, w.bxh, w.byh, opt.eta, w);
       update(g, g.U, g.bx, g.by, dt, w, w.Un, w.bxn, w.byn);
       if (attempt == 2 || !mark_inadmissible(g, w.Un, w.low)) break;
     }

@@ -16,7 +16,7 @@ namespace vpmhd::reference2d {
 
 struct H5Attrs {
   std::string scene, limiter;
-  double gamma = 0, B0 = 0, cfl = 0, p_floor = 0;
+  double gamma = 0, B0 = 0, cfl = 0, p_floor = 0, eta = 0;
   int resolution = 0;
 };
 
@@ -96,6 +96,7 @@ inline void write_h5(const std::string& path, const Grid2D& g, const H5Attrs& a)
     attr(f, "B0", a.B0, tmp);
     attr(f, "cfl", a.cfl, tmp);
     attr(f, "p_floor", a.p_floor, tmp);
+    attr(f, "eta", a.eta, tmp);
     attr(f, "floor_resets", static_cast<long long>(g.floor_resets), tmp);
     attr(f, "first_order_cells", static_cast<long long>(g.first_order_cells), tmp);
     attr(f, "limiter", a.limiter, tmp);

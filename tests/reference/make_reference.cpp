@@ -1,7 +1,7 @@
 // vpmhd_reference: writes the finite-volume reference solutions that the meshless scenes are
 // plotted and scored against (docs/reference.md).
 //   vpmhd_reference SCENE [--resolution N] [--time T] --out FILE.h5 [--B0 X] [--amp A]
-//                   [--cfl C] [--pfloor P] [--limiter mc|minmod]   2D mesh solver (fv_mhd_2d.hpp)
+//                   [--cfl C] [--pfloor P] [--eta E] [--limiter mc|minmod]   2D mesh solver (fv_mhd_2d.hpp)
 //   vpmhd_reference brio_wu OUT.csv [ncell]                  1D solver (fv_mhd_1d.hpp)
 // Bad arguments: one line naming the argument and what is allowed, exit status 2.
 #include <chrono>
@@ -89,13 +89,16 @@ Args2D parse_2d(int argc, char** argv) {
     else if (arg == "--amp") a.scene_args.amp = parse_double(arg, v, 0.0, 0.5);
     else if (arg == "--cfl") a.opt.cfl = parse_double(arg, v, 0.01, 0.5);
     else if (arg == "--pfloor") a.opt.p_floor = parse_double(arg, v, 0.0, 1.0);
+    else if (arg == "--eta")
+      a.opt.eta = parse_double(arg, v, 0.0, 1.0);
     else if (arg == "--limiter") {
       const std::string l = v;
       if (l != "mc" && l != "minmod") throw Usage("--limiter must be mc or minmod, got '" + l + "'");
       a.opt.limiter = l == "mc" ? r2::Limiter::mc : r2::Limiter::minmod;
     } else {
-      throw Usage("unknown argument '" + arg + "'; allowed: --resolution N, --time T, --out FILE.h5, "
-                  "--B0 X, --amp A, --cfl C, --pfloor P, --limiter mc|minmod");
+      throw Usage("unknown argument '" + arg +
+                  "'; allowed: --resolution N, --time T, --out FILE.h5, "
+                  "--B0 X, --amp A, --cfl C, --pfloor P, --eta E, --limiter mc|minmod");
     }
   }
   if (a.out.empty()) throw Usage("--out FILE.h5 is required");
@@ -113,8 +116,8 @@ int run_2d(const Args2D& a) {
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const int res = a.scene_args.resolution > 0 ? a.scene_args.resolution : r2::default_resolution(a.scene);
   r2::write_h5(a.out, g,
-               {a.scene, a.opt.limiter == r2::Limiter::mc ? "mc" : "minmod", s.gamma, a.scene_args.B0,
-                a.opt.cfl, a.opt.p_floor, res});
+               {a.scene, a.opt.limiter == r2::Limiter::mc ? "mc" : "minmod", s.gamma, a.scene_args.B0, a.opt.cfl,
+                a.opt.p_floor, a.opt.eta, res});
   std::printf("%s %dx%d t=%g steps=%ld hll_fallbacks=%ld floor_resets=%ld first_order_cells=%ld max|divB|=%.3e wall=%.1fs cpu=%.1fs -> %s\n",
               a.scene.c_str(), g.nx, g.ny, g.t, g.steps, g.hll_fallbacks, g.floor_resets, g.first_order_cells, r2::max_div_b(g),
               wall, cpu, a.out.c_str());
@@ -126,8 +129,9 @@ int run_2d(const Args2D& a) {
 int main(int argc, char** argv) {
   try {
     if (argc < 3)
-      throw Usage("usage: vpmhd_reference SCENE [--resolution N] [--time T] --out FILE.h5 [--B0 X] "
-                  "[--amp A] [--cfl C] [--pfloor P] [--limiter mc|minmod] | vpmhd_reference brio_wu OUT.csv [ncell]");
+      throw Usage(
+          "usage: vpmhd_reference SCENE [--resolution N] [--time T] --out FILE.h5 [--B0 X] "
+          "[--amp A] [--cfl C] [--pfloor P] [--eta E] [--limiter mc|minmod] | vpmhd_reference brio_wu OUT.csv [ncell]");
     if (std::string(argv[2]).rfind("--", 0) != 0) {
       if (std::string(argv[1]) != "brio_wu")
         throw Usage("SCENE '" + std::string(argv[1]) + "' with a positional OUT.csv: only brio_wu has the 1D form");

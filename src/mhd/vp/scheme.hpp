@@ -18,7 +18,7 @@ namespace vpmhd::mhd {
 
 struct VP : SmoothedPotential<VP> {
   static constexpr const char* name = "vp";
-  static constexpr bool resistive = true;  // MHD.vp_resistivity (2D, off by default)
+  static constexpr bool resistive = true;  // MHD.vp_resistivity, MHD.resistivity (2D, off by default)
   template <int Dim>
   static constexpr int n_extra() {
     return Dim == 1 ? 2 : 3;
@@ -70,7 +70,7 @@ struct VP : SmoothedPotential<VP> {
     } else if constexpr (Dim == 2) {
       drift_in_plane(p, cfg, i, dt);
       p.extra[i * p.n_extra + 2] += dt * (p.v[0][i] * B0[1] - p.v[1][i] * B0[0]);
-      if (cfg.vp_resistivity > 0) p.extra[i * p.n_extra + 2] += dt * p.aux[i * p.n_aux + AUX_LAP];
+      if (cfg.resistive()) p.extra[i * p.n_extra + 2] += dt * p.aux[i * p.n_aux + AUX_LAP];
     }
     if constexpr (Dim == 3) {
       if (dt == 0) return;
