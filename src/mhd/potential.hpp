@@ -268,22 +268,23 @@ struct SmoothedPotential : FieldFaces {
     if constexpr (Derived::resistive)
       if (cfg.resistive()) {
         const double cf = std::sqrt((cfg.gamma * w[W_P] + b2) / w[W_RHO]);
-        const double eta = sheet_resistivity<Dim>(p, cfg, i, std::sqrt(b2), cf, a[AUX_LAP]);
+        const double eta = resistivity<Dim>(p, cfg, i, std::sqrt(b2), cf, a[AUX_LAP]);
         a[AUX_OHM] = p.volume[i] * eta * a[AUX_OHM] * a[AUX_OHM];
         a[AUX_LAP] *= eta;
       }
   }
 
-  // eta = alpha s c_f L / 2 (the artificial resistivity of SPMHD, Price 2012, J. Comput. Phys.
-  // 231, 759, Sec. 6, and Tricco & Price 2013, MNRAS 436, 2810, with the particle's fast speed
-  // c_f of the state just smoothed as the signal speed), with a switch s that acts only on current sheets: L |lap A_z|
-  // / |B| is L |J| / |B|, about half a jump's relative size at a shock resolved over two particles, and large only
-  // where the field reverses over a particle, at a null or along a sheet. It ramps s from 0 at the threshold to 1 two
-  // above it (docs/vp.md, "The Orszag-Tang centre"). A uniform MHD.resistivity adds to it: a physical eta, whose
-  // solution a mesh code converges to too.
+  // eta = eta_0 + alpha s c_f L / 2. eta_0 is MHD.resistivity, a physical resistivity whose
+  // solution a mesh code converges to as well (docs/vp.md, "The resistive Orszag-Tang centre").
+  // The second term is the artificial resistivity of SPMHD (Price 2012, J. Comput. Phys. 231, 759,
+  // Sec. 6; Tricco & Price 2013, MNRAS 436, 2810) with the fast speed c_f of the state just
+  // smoothed as the signal speed, and a switch s that acts only on current sheets: L |lap A_z| / |B|
+  // is L |J| / |B|, about half a jump's relative size at a shock resolved over two particles, and
+  // large only where the field reverses over a particle, at a null or along a sheet. s ramps from 0
+  // at the threshold to 1 two above it (docs/vp.md, "The Orszag-Tang centre").
   template <int Dim>
-  static double sheet_resistivity(const Particles& p, const PhysicsConfig& cfg, std::size_t i, double absB,
-                                  double cf, double lap) {
+  static double resistivity(const Particles& p, const PhysicsConfig& cfg, std::size_t i, double absB, double cf,
+                            double lap) {
     const double L = effective_size<Dim>(p.volume[i]);
     const double x = L * std::fabs(lap) / std::max(absB, 1e-300);
     const double s = std::clamp(0.5 * (x - cfg.vp_resistivity_threshold), 0.0, 1.0);
