@@ -136,39 +136,84 @@ TEST_CASE("2D reference: Orszag-Tang stays point-symmetric and conservative", "[
   CHECK(drift < 1e-13);  // 4096 cells x 200 steps of rounded flux differences ~ 1e-16 each
 }
 
-// Options::eta: a static field B_y = b sin(k x) (through A_z, so by constrained transport) beside
-// B_z = b cos(k y) (a cell variable, through its face fluxes), at beta 2e4, decays by diffusion:
-// each as exp(-eta k^2 t), so the field energy as exp(-2 eta k^2 t), while the resistive
-// Poynting flux keeps the total energy. The centred differences' error is second order,
-// (k dx)^2 / 12 of the rate: 3.2e-3 at 32 cells, 8e-4 at 64.
-TEST_CASE("2D reference: a uniform resistivity decays B at the diffusion rate and conserves energy",
+// Options::eta on a field with every resistive term in play: B_y = b sin(k x) through A_z (so
+// through the corner E_z of constrained transport) beside B_z = b (cos k x + cos k y) / sqrt 2, a
+// cell variable diffused through its face fluxes, with J_x, J_y and J_z all non-zero.
+r2::Grid2D resistive_grid(int n, double b, double k, double P) {
+  r2::Scene2D s;
+  s.name = "resistive", s.nx = s.ny = n;
+  s.cell = [=](double x, double y) {
+    return r2::Prim{1, 0, 0, 0, P, 0, 0, b * (std::cos(k * x) + std::cos(k * y)) / std::sqrt(2.0)};
+  };
+  s.az = [=](double x, double) { return b / k * std::cos(k * x); };
+  return r2::make_grid(s);
+}
+
+double thermal_energy(const r2::Cons& u) {
+  return u[4] - 0.5 * (u[1] * u[1] + u[2] * u[2] + u[3] * u[3]) / u[0] -
+         0.5 * (u[5] * u[5] + u[6] * u[6] + u[7] * u[7]);
+}
+
+// Every Fourier mode of the field has |k| = 2 pi, so at beta 2e4 (the field's pressure drives no
+// flow worth measuring over these times) the field energy decays as exp(-2 eta k^2 t); the
+// centred differences miss the rate by (k dx)^2 / 12 (3.2e-3 at 32 cells, 8e-4 at 64). Where the
+// heat appears tests the resistive Poynting flux: without it, or with its sign turned, each cell
+// would heat by its own field's loss, proportional to B^2; with it, by eta J^2. The heat of the
+// resistive run less an ideal one (which takes out the little the field's pressure does) must
+// follow J^2 (1 - exp(-2 eta k^2 t)) / (2 k^2) to the differences' error, a few per cent at 32
+// cells; B^2's profile is off by more than 50 % of the peak.
+TEST_CASE("2D reference: a uniform resistivity decays B at the diffusion rate and heats as eta J squared",
           "[validation][reference]") {
-  const double b = 1e-2, k = 2 * M_PI, eta = 1e-2, t = 0.5;
+  const double b = 1e-2, k = 2 * M_PI;
   double err[2];
   for (int r = 0; r < 2; ++r) {
     const int n = r == 0 ? 32 : 64;
-    r2::Scene2D s;
-    s.name = "decay", s.nx = s.ny = n;
-    s.cell = [&](double, double y) { return r2::Prim{1, 0, 0, 0, 1, 0, 0, b * std::cos(k * y)}; };
-    s.az = [&](double x, double) { return b / k * std::cos(k * x); };
-    r2::Grid2D g = r2::make_grid(s);
-    auto energies = [&] {
-      double em = 0, e = 0;
-      for (const auto& u : g.U) em += 0.5 * (u[5] * u[5] + u[6] * u[6] + u[7] * u[7]), e += u[4];
-      return std::pair{em, e};
+    const double eta = 1e-2, t = 0.5;
+    r2::Grid2D g = resistive_grid(n, b, k, 1.0);
+    auto field_energy = [&] {
+      double em = 0;
+      for (const auto& u : g.U) em += 0.5 * (u[5] * u[5] + u[6] * u[6] + u[7] * u[7]);
+      return em;
     };
-    const auto [em0, e0] = energies();
+    const double em0 = field_energy();
     r2::Options opt;
     opt.eta = eta;
     r2::run(g, t, opt);
-    const auto [em1, e1] = energies();
-    const double rate = -std::log(em1 / em0) / (2 * t * eta * k * k);
+    const double rate = -std::log(field_energy() / em0) / (2 * t * eta * k * k);
     err[r] = std::fabs(rate - 1);
-    WARN(n << "^2: field energy decay rate over 2 eta k^2 " << rate << ", total energy change " << (e1 - e0) / e0);
-    CHECK(std::fabs(e1 - e0) < 1e-13 * e0);
+    WARN(n << " cells: field energy decay rate over 2 eta k^2 " << rate);
     CHECK(err[r] < 2 * (k / n) * (k / n) / 12);
   }
   CHECK(err[1] < 0.4 * err[0]);  // second order: a quarter, with room
+
+  const int n = 32;
+  const double eta = 0.1, t = 0.05;
+  r2::Grid2D ideal = resistive_grid(n, b, k, 0.01), res = ideal;
+  const r2::Grid2D g0 = ideal;
+  r2::run(ideal, t);
+  r2::Options opt;
+  opt.eta = eta;
+  r2::run(res, t, opt);
+  const double decay = (1 - std::exp(-2 * eta * k * k * t)) / (2 * k * k);
+  double worst = 0, worst_b2 = 0, peak = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int c = j * n + i;
+      const double x = res.xc(i), y = res.yc(j), bk = b * k;
+      const double j2 =
+          bk * bk *
+          (std::pow(std::cos(k * x), 2) + 0.5 * std::pow(std::sin(k * y), 2) + 0.5 * std::pow(std::sin(k * x), 2));
+      const r2::Cons& u0 = g0.U[c];
+      const double b2 = u0[5] * u0[5] + u0[6] * u0[6] + u0[7] * u0[7];
+      const double heat = thermal_energy(res.U[c]) - thermal_energy(ideal.U[c]);
+      worst = std::max(worst, std::fabs(heat - j2 * decay));
+      worst_b2 = std::max(worst_b2, std::fabs(heat - b2 * k * k * decay));  // each cell its own loss
+      peak = std::max(peak, j2 * decay);
+    }
+  WARN("32 cells, eta 0.1, t = 0.05: heat against eta J^2: max deviation "
+       << worst / peak << " of the peak; against the local field loss " << worst_b2 / peak);
+  CHECK(worst < 0.05 * peak);
+  CHECK(worst_b2 > 0.5 * peak);
 }
 
 TEST_CASE("2D reference: 2D Brio-Wu is one-dimensional and agrees with the 1D solver", "[validation][reference]") {

@@ -92,11 +92,14 @@ double mesh_peak(const Field2D& f) {
 
 // The 128^2 mesh is within 0.029 in L1(rho) of the 512^2 one at eta = 1e-3, a third of vp's
 // error at 64^2, and its centre peak (0.185) within 3 % of the 512^2 one (0.190): a fair judge.
-// Measured: L1(rho) 0.152 (32^2), 0.083 (64^2), order 0.87; peak 0.146, 0.168 against 0.185.
-// The same 64^2 vp run without the resistivity has a knot of 0.348 there (+88 %): the bound on
-// the peak separates the two.
+// Measured: L1(rho) 0.152 (32^2), 0.083 (64^2), order 0.87; peak 0.146, 0.168 against 0.185
+// (docs/vp.md's 0.144 at 32^2 is the run that also writes a snapshot at t = 0.5, which moves its
+// steps). The bounds: L1 below 0.1 at 64^2 is the measured error with 20 % room, less than the
+// ideal run's 0.106 there; an order above 0.6 leaves 0.27 to the order's spread over resolutions
+// (0.74-0.89 from 32^2 to 256^2 against the 512^2 mesh). The same 64^2 vp run without the
+// resistivity has a knot of 0.348 there (+88 %): the bound on the peak separates the two.
 TEST_CASE("with a resolved resistivity vp converges to the mesh solution of Orszag-Tang and to its centre",
-          "[validation][vp][reference]") {
+          "[validation][vp][resistive]") {
   const Field2D mesh = mesh_orszag_tang(128, kEta);
   const double pm = mesh_peak(mesh);
   const Score a = vp_orszag_tang(32, kEta, mesh), b = vp_orszag_tang(64, kEta, mesh);

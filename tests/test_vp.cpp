@@ -390,8 +390,8 @@ namespace {
 // A static sine field B_y = b sin(k x) on an n x n lattice of the unit box, A_z = (b / k) cos(k x),
 // at beta 2e4 (its pressure gradient drives no flow worth measuring), written as an IC file;
 // with MHD.resistivity = eta its field energy decays as exp(-2 eta k^2 t). Returns the measured
-// decay rate over t = 0.5 in units of eta k^2.
-double resistive_decay_rate(int n, double eta) {
+// decay rate over [0, t_end] in units of eta k^2.
+double resistive_decay_rate(int n, double eta, double t_end) {
   const double b = 1e-2, k = 2 * M_PI, P = 1.0, gamma = 5.0 / 3.0;
   const std::size_t N = static_cast<std::size_t>(n) * n;
   io::SnapshotHeader h;
@@ -417,27 +417,34 @@ double resistive_decay_rate(int n, double eta) {
   const std::string path =
       (std::filesystem::temp_directory_path() / ("vpmhd_decay_" + std::to_string(::getpid()) + ".hdf5")).string();
   io::write_snapshot(path, h, {X, V, M, R, U, A, ID}, {});
-  auto sim = test::quiet_sim("ic_file", {"Scene.ic_file=" + path, "MHD.scheme=vp", "Hydro.gamma=1.6666666666666667",
-                                         "MHD.resistivity=" + std::to_string(eta), "TimeIntegration.time_end=0.5"});
+  auto sim = test::quiet_sim(
+      "ic_file", {"Scene.ic_file=" + path, "MHD.scheme=vp", "Hydro.gamma=1.6666666666666667",
+                  "MHD.resistivity=" + std::to_string(eta), "TimeIntegration.time_end=" + std::to_string(t_end)});
   sim->initialise();
   std::filesystem::remove(path);
   const double e0 = sim->totals().e_mag;
   while (sim->step()) {}
-  return -std::log(sim->totals().e_mag / e0) / (2 * 0.5 * eta * k * k);
+  return -std::log(sim->totals().e_mag / e0) / (2 * t_end * eta * k * k);
 }
 
 }  // namespace
 
 // MHD.resistivity: DA_z/Dt = eta lap A_z with Brookshaw's Laplacian. On a lattice its kernel
 // sums miss the continuum's normalisation at a fixed neighbour number by a few per mille, an
-// error that does not fall with resolution (measured: 0.9999 at 32^2, 1.0032 at 64^2, 1.0039 at
-// 128^2); 1 % is three times that.
+// error that approaches 4e-3 from below as the resolution's own error falls (measured: 0.9999
+// at 32^2, 1.0032 at 64^2, 1.0039 at 128^2); 1 % is two and a half times that. At eta = 1 the
+// diffusion limit decides the step (0.25 L^2 / eta = 2.4e-4 at 32^2, against a Courant step of
+// about 7e-3); the field energy falls by e^1.6 to t = 0.02 (at the Courant step alone the rate
+// is 11 % high).
 TEST_CASE("a uniform resistivity decays a sine field at the diffusion rate", "[regression][vp]") {
   for (int n : {32, 64}) {
-    const double rate = resistive_decay_rate(n, 1e-2);
+    const double rate = resistive_decay_rate(n, 1e-2, 0.5);
     WARN(n << "^2: field energy decay rate over 2 eta k^2: " << rate);
     CHECK(std::fabs(rate - 1) < 0.01);
   }
+  const double stiff = resistive_decay_rate(32, 1.0, 0.02);
+  WARN("32^2, eta 1 to t = 0.02: " << stiff);
+  CHECK(std::fabs(stiff - 1) < 0.01);
 }
 
 TEST_CASE("the resistivities are refused where they are not defined", "[unit][vp]") {
@@ -455,6 +462,8 @@ TEST_CASE("the resistivities are refused where they are not defined", "[unit][vp
   CHECK(msg("orszag_tang_2d", {"Scene.resolution=16", "MHD.scheme=vp", "MHD.vp_resistivity=0.1"}).empty());
   CHECK(msg("orszag_tang_2d", {"Scene.resolution=16", "MHD.scheme=cg", "MHD.resistivity=1e-3"})
             .find("MHD.resistivity: allowed only with MHD.scheme=vp in 2D") != std::string::npos);
-  CHECK(msg("mri_2d", {"Scene.resolution=16", "MHD.resistivity=1e-3"}).find("MHD.resistivity") != std::string::npos);
+  CHECK(msg("mri_2d", {"Scene.resolution=16", "MHD.resistivity=1e-3"}).find("shearing box") != std::string::npos);
+  CHECK(msg("orszag_tang_3d", {"Scene.resolution=8", "MHD.resistivity=1e-3"})
+            .find("MHD.resistivity: allowed only with MHD.scheme=vp in 2D") != std::string::npos);
   CHECK(msg("orszag_tang_2d", {"Scene.resolution=16", "MHD.scheme=vp", "MHD.resistivity=1e-3"}).empty());
 }

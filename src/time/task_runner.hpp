@@ -194,8 +194,10 @@ struct TaskRunner {
       p.ch[i] = cfg.ch_factor * vs;
       const double L = std::pow(p.volume[i], 1.0 / Dim);
       p.dt_want[i] = vs > 0 ? std::min(2.0 * cfg.cfl * L / vs, dt_max) : dt_max;
-      // Explicit diffusion of A_z by a uniform eta is stable for dt below about L^2 / (4 eta).
-      if (cfg.resistivity > 0) p.dt_want[i] = std::min(p.dt_want[i], 0.5 * cfg.cfl * L * L / cfg.resistivity);
+      // Explicit diffusion of A_z by a uniform eta is stable for dt below about L^2 / (4 eta): the
+      // Courant factor's share of it, never above that.
+      if (cfg.resistivity > 0)
+        p.dt_want[i] = std::min(p.dt_want[i], std::min(0.5 * cfg.cfl, 0.25) * L * L / cfg.resistivity);
     });
   }
 };
