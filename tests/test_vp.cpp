@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <numeric>
+#include <sstream>
 
+#include "app/cli.hpp"
 #include "harness.hpp"
 #include "io/snapshot.hpp"
 #include "time/simulation.hpp"
@@ -466,4 +468,13 @@ TEST_CASE("the resistivities are refused where they are not defined", "[unit][vp
   CHECK(msg("orszag_tang_3d", {"Scene.resolution=8", "MHD.resistivity=1e-3"})
             .find("MHD.resistivity: allowed only with MHD.scheme=vp in 2D") != std::string::npos);
   CHECK(msg("orszag_tang_2d", {"Scene.resolution=16", "MHD.scheme=vp", "MHD.resistivity=1e-3"}).empty());
+  // `vpmhd check` refuses them as the run does, with the scene's dimension.
+  for (const char* set : {"MHD.resistivity=1e-3", "MHD.vp_resistivity=0.1"}) {
+    std::ostringstream out, err;
+    CHECK(app::main_with_args({"check", "--scene", "orszag_tang_3d", "--set", set}, out, err) == 2);
+    CHECK(err.str().find("allowed only with MHD.scheme=vp in 2D") != std::string::npos);
+    std::ostringstream out2, err2;
+    CHECK(app::main_with_args({"check", "--scene", "orszag_tang_2d", "--set", "MHD.scheme=vp", "--set", set}, out2,
+                              err2) == 0);
+  }
 }

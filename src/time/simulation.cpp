@@ -73,14 +73,18 @@ PhysicsConfig physics_from_params(const config::Params& prm, int dim) {
   return c;
 }
 
+void refuse_unsupported(const config::Params& prm, int dim) {
+  const std::string scheme = prm.get_string("MHD.scheme");
+  for (const char* key : {"MHD.vp_resistivity", "MHD.resistivity"})
+    if (prm.get_double(key) > 0 && (scheme != "vp" || dim != 2))
+      throw config::ParamError(std::string(key) + ": allowed only with MHD.scheme=vp in 2D (0 turns it off)");
+}
+
 namespace {
 
 std::unique_ptr<Simulation> make_engine(const config::Params& prm, InitialConditions&& ic, const RunOptions& opts,
                                         const std::string& scheme) {
-  if (prm.get_double("MHD.vp_resistivity") > 0 && (scheme != "vp" || ic.box.dim != 2))
-    throw config::ParamError("MHD.vp_resistivity: allowed only with MHD.scheme=vp in 2D (0 turns it off)");
-  if (prm.get_double("MHD.resistivity") > 0 && (scheme != "vp" || ic.box.dim != 2))
-    throw config::ParamError("MHD.resistivity: allowed only with MHD.scheme=vp in 2D (0 turns it off)");
+  refuse_unsupported(prm, ic.box.dim);
   switch (ic.box.dim) {
     case 1: return make_engine_1d(prm, std::move(ic), opts, scheme);
     case 2: return make_engine_2d(prm, std::move(ic), opts, scheme);

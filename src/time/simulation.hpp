@@ -71,6 +71,10 @@ class Simulation {
   virtual void restore(const std::string& path, const io::CheckpointInfo& info) = 0;
 };
 
+// Refuses options that the scheme or the dimension does not define (config::ParamError naming
+// the key): `check` calls it with the scene's dimension, the engine with the initial conditions'.
+void refuse_unsupported(const config::Params& prm, int dim);
+
 // Refuses parameters and an output directory that cannot work (config::ParamError), builds the
 // scene and the engine.
 std::unique_ptr<Simulation> make_simulation(const config::Params& params, const RunOptions& opts);
