@@ -149,11 +149,6 @@ r2::Grid2D resistive_grid(int n, double b, double k, double P) {
   return r2::make_grid(s);
 }
 
-double thermal_energy(const r2::Cons& u) {
-  return u[4] - 0.5 * (u[1] * u[1] + u[2] * u[2] + u[3] * u[3]) / u[0] -
-         0.5 * (u[5] * u[5] + u[6] * u[6] + u[7] * u[7]);
-}
-
 // Every Fourier mode of the field has |k| = 2 pi, so at beta 2e4 (the field's pressure drives no
 // flow worth measuring over these times) the field energy decays as exp(-2 eta k^2 t); the
 // centred differences miss the rate by (k dx)^2 / 12 (3.2e-3 at 32 cells, 8e-4 at 64). Where the
@@ -205,7 +200,8 @@ TEST_CASE("2D reference: a uniform resistivity decays B at the diffusion rate an
           (std::pow(std::cos(k * x), 2) + 0.5 * std::pow(std::sin(k * y), 2) + 0.5 * std::pow(std::sin(k * x), 2));
       const r2::Cons& u0 = g0.U[c];
       const double b2 = u0[5] * u0[5] + u0[6] * u0[6] + u0[7] * u0[7];
-      const double heat = thermal_energy(res.U[c]) - thermal_energy(ideal.U[c]);
+      const double heat =
+          (r2::to_prim(res.U[c], res.gamma).P - r2::to_prim(ideal.U[c], ideal.gamma).P) / (res.gamma - 1);
       worst = std::max(worst, std::fabs(heat - j2 * decay));
       worst_b2 = std::max(worst_b2, std::fabs(heat - b2 * k * k * decay));  // each cell its own loss
       peak = std::max(peak, j2 * decay);

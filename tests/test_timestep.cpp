@@ -140,11 +140,12 @@ double alfven_error(int n, const char* hydro, bool global_step) {
     return io::Dataset{name, N, cols, std::vector<double>(N * cols, 0.0), {}};
   };
   io::Dataset X = make("Coordinates", 3), V = make("Velocities", 3), M = make("Masses", 1), R = make("Density", 1),
-              U = make("InternalEnergy", 1), B = make("MagneticField", 3), ID = make("ParticleIDs", 1);
+              U = make("InternalEnergy", 1), B = make("MagneticField", 3);
+  io::Dataset ID{"ParticleIDs", N, 1, {}, std::vector<long long>(N)};
   for (std::size_t i = 0; i < N; ++i) {
     const double x = xs[i];
     X.f[3 * i] = x;
-    ID.f[i] = static_cast<double>(i + 1);
+    ID.i[i] = static_cast<long long>(i + 1);
     M.f[i] = ms[i];
     R.f[i] = 1;
     U.f[i] = P / (gamma - 1);
@@ -154,18 +155,14 @@ double alfven_error(int n, const char* hydro, bool global_step) {
     V.f[3 * i + 1] = -B.f[3 * i + 1];  // travelling along +B: dv = -dB / sqrt(rho)
     V.f[3 * i + 2] = -B.f[3 * i + 2];
   }
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("vpmhd_alfven_" + std::to_string(::getpid()) + "_" + std::to_string(n) + ".hdf5"))
-                               .string();
-  ID.i.assign(ID.f.begin(), ID.f.end());
-  ID.f.clear();
+  const test::TempDir dir;
+  const std::string path = (dir.path / "alfven.hdf5").string();
   io::write_snapshot(path, h, {X, V, M, R, U, B, ID}, {});
   auto sim = test::quiet_sim("ic_file", {"Scene.ic_file=" + path, "MHD.scheme=direct", std::string("Hydro.scheme=") + hydro,
                                          "Hydro.gamma=1.6666666666666667", "TimeIntegration.time_end=1",
                                          std::string("TimeIntegration.global_step=") + (global_step ? "true" : "false")});
   std::set<int> bins;
   sim->initialise();
-  std::filesystem::remove(path);
   while (sim->step())
     for (int b : sim->particles().bin) bins.insert(b);
   if (!global_step) CHECK(bins.size() >= 3);

@@ -403,27 +403,25 @@ double resistive_decay_rate(int n, double eta, double t_end) {
     return io::Dataset{name, N, cols, std::vector<double>(N * cols, 0.0), {}};
   };
   io::Dataset X = make("Coordinates", 3), V = make("Velocities", 3), M = make("Masses", 1), R = make("Density", 1),
-              U = make("InternalEnergy", 1), A = make("VectorPotential", 3), ID = make("ParticleIDs", 1);
+              U = make("InternalEnergy", 1), A = make("VectorPotential", 3);
+  io::Dataset ID{"ParticleIDs", N, 1, {}, std::vector<long long>(N)};
   for (std::size_t i = 0; i < N; ++i) {
     const double x = (static_cast<double>(i % n) + 0.5) / n, y = (static_cast<double>(i / n) + 0.5) / n;
     X.f[3 * i] = x;
     X.f[3 * i + 1] = y;
-    ID.f[i] = static_cast<double>(i + 1);
+    ID.i[i] = static_cast<long long>(i + 1);
     M.f[i] = 1.0 / static_cast<double>(N);
     R.f[i] = 1;
     U.f[i] = P / (gamma - 1);
     A.f[3 * i + 2] = b / k * std::cos(k * x);
   }
-  ID.i.assign(ID.f.begin(), ID.f.end());
-  ID.f.clear();
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("vpmhd_decay_" + std::to_string(::getpid()) + ".hdf5")).string();
+  const test::TempDir dir;
+  const std::string path = (dir.path / "decay.hdf5").string();
   io::write_snapshot(path, h, {X, V, M, R, U, A, ID}, {});
   auto sim = test::quiet_sim(
       "ic_file", {"Scene.ic_file=" + path, "MHD.scheme=vp", "Hydro.gamma=1.6666666666666667",
                   "MHD.resistivity=" + std::to_string(eta), "TimeIntegration.time_end=" + std::to_string(t_end)});
   sim->initialise();
-  std::filesystem::remove(path);
   const double e0 = sim->totals().e_mag;
   while (sim->step()) {}
   return -std::log(sim->totals().e_mag / e0) / (2 * t_end * eta * k * k);

@@ -179,8 +179,8 @@ int main_with_args(const std::vector<std::string>& args, std::ostream& out, std:
   try {
     // The memory the run needs, before anything is allocated; an IC file is part of the input:
     // `check` reads it as the run would, before anything is written.
-    refuse_unsupported(*prm, scene_size(*prm).dim);
     const MemoryEstimate mem = estimate_memory(*prm);
+    refuse_unsupported(*prm, mem.dim);
     if (cli.command == "check" || !cli.quiet) out << (cli.command == "check" ? "" : "# ") << mem.describe() << "\n";
     refuse_too_large(mem, *prm);
     if (cli.command == "check") {

@@ -23,8 +23,9 @@ template <class Derived>
 struct SmoothedPotential : FieldFaces {
   // aux layout: B_d (3), smoothing numerator (3), denominator, specific energy without the
   // magnetic part at the predicted state; for a scheme that can carry a resistivity on A_z
-  // (`resistive`: MHD.resistivity, MHD.vp_resistivity), the Laplacian of A_z and then the rate eta lap A_z the next
-  // drifts apply, and J_z = curl B_d and then the Ohmic heating V eta J_z^2 of the step.
+  // (`resistive`: MHD.resistivity, MHD.vp_resistivity), the Laplacian of A_z and then the rate
+  // eta lap A_z the next drifts apply, and J_z = curl B_d and then the Ohmic heating V eta J_z^2
+  // of the step.
   static constexpr int AUX_BD = 0, AUX_NUM = 3, AUX_DEN = 6, AUX_EK = 7, AUX_LAP = 8, AUX_OHM = 9;
   static constexpr bool resistive = false;
   // B is rebuilt from the potentials each step, so psi corrects only the face's normal field;

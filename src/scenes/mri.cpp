@@ -15,6 +15,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "config/params.hpp"
 #include "scenes/mri.hpp"
@@ -29,10 +30,9 @@ ShearingBox scene_shearing_box(const config::Params& prm) {
     throw config::ParamError("Scene.dimension=" + std::to_string(dim) + ": the shearing box scenes are 2D");
   if (prm.get_string("MHD.scheme") == "ep")
     throw config::ParamError("MHD.scheme=ep: the Euler potentials are not available in the shearing box");
-  if (prm.get_double("MHD.vp_resistivity") > 0)
-    throw config::ParamError("MHD.vp_resistivity: not available in the shearing box (0 turns it off)");
-  if (prm.get_double("MHD.resistivity") > 0)
-    throw config::ParamError("MHD.resistivity: not available in the shearing box (0 turns it off)");
+  for (const char* key : {"MHD.vp_resistivity", "MHD.resistivity"})
+    if (prm.get_double(key) > 0)
+      throw config::ParamError(std::string(key) + ": not available in the shearing box (0 turns it off)");
   ShearingBox sb;
   sb.on = true;
   sb.q = 1.5;

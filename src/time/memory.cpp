@@ -67,6 +67,7 @@ MemoryEstimate estimate_memory(const config::Params& prm) {
   const SceneSize z = scene_size(prm);
   MemoryEstimate m;
   m.particles = z.n;
+  m.dim = z.dim;
   m.key = z.key;
   m.bytes_per_particle =
       per_particle(z.dim, prm.get_string("MHD.scheme"), prm.get_bool("Runtime.order_independent_sums"));

@@ -12,6 +12,7 @@ class Params;
 struct MemoryEstimate {
   double particles = 0;
   double bytes_per_particle = 0;  // the registry's arrays for this scheme and dimension + start-up
+  int dim = 2;                    // the scene's dimension
   double bytes = 0;
   double limit = 0;              // Runtime.max_memory, or the memory available now
   bool limit_given = false;      // Runtime.max_memory was set
