@@ -36,7 +36,8 @@ if(VPMHD_ASAN)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(VPMHD_TSAN)
-  # The task graph then runs on tasks/thread_executor.hpp, whose synchronisation the sanitizer sees.
+  # Every task graph then runs on the owner queues (tasks/owner_queues.hpp), whose synchronisation
+  # the sanitizer sees; oneTBB's flow graph hands memory between threads out of its sight.
   add_compile_options(-fsanitize=thread -g)
   add_compile_definitions(VPMHD_THREAD_SANITIZER)
   add_link_options(-fsanitize=thread)

@@ -8,7 +8,7 @@
 #include <chrono>
 #include <mutex>
 
-#include "tasks/thread_executor.hpp"
+#include "tasks/owner_queues.hpp"
 
 namespace vpmhd::tasks {
 
@@ -50,9 +50,9 @@ void TaskGraph::finalise() {
   edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
 }
 
-void TaskGraph::run(const std::function<void(const Task&)>& body, bool serial, bool record,
+void TaskGraph::run(const std::function<void(const Task&)>& body, Executor exec, bool record,
                     std::vector<TaskRecord>* records, const AsyncBody* async) {
-  if (serial) {
+  if (exec == Executor::serial) {
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
       const std::int64_t t0 = record ? now_ns() : 0;
       body(tasks_[k]);
@@ -61,19 +61,9 @@ void TaskGraph::run(const std::function<void(const Task&)>& body, bool serial, b
     return;
   }
 #ifdef VPMHD_THREAD_SANITIZER
-  std::mutex mutex;
-  run_on_threads(static_cast<int>(tasks_.size()), edges_,
-                 static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)),
-                 [&](int k, int thread) {
-                   const std::int64_t t0 = record ? now_ns() : 0;
-                   body(tasks_[k]);
-                   if (!record) return;
-                   const std::int64_t t1 = now_ns();
-                   std::lock_guard<std::mutex> lock(mutex);
-                   records->push_back({k, thread, t0, t1});
-                 });
-  return;
+  exec = Executor::owner_queues;  // the flow graph's hand-offs are invisible to the sanitizer
 #endif
+  if (exec == Executor::owner_queues) return run_owned(body, record, records, async);
   if (!flow_) {
     flow_ = std::make_unique<Flow>();
     Flow* f = flow_.get();
@@ -116,6 +106,44 @@ void TaskGraph::run(const std::function<void(const Task&)>& body, bool serial, b
   flow_->records = records;
   flow_->start.try_put(tbb::flow::continue_msg());
   flow_->g.wait_for_all();
+}
+
+void TaskGraph::run_owned(const std::function<void(const Task&)>& body, bool record, std::vector<TaskRecord>* records,
+                          const AsyncBody* async) {
+  const int threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  if (!owned_) {
+    const int n = static_cast<int>(tasks_.size());
+    std::vector<int> owner(n, 0);
+    std::vector<char> urgent(n, 0), is_async(n, 0);
+    for (int k = 0; k < n; ++k) {
+      const Task& t = tasks_[k];
+      if (t.ci >= 0 && t.ci < static_cast<int>(domains_.size())) owner[k] = domains_[t.ci];
+      urgent[k] = t.urgent;
+      is_async[k] = async && t.type.shape == Shape::recv;
+    }
+    owned_ =
+        std::make_unique<OwnedGraph>(owned_graph(n, edges_, std::move(owner), std::move(urgent), std::move(is_async)));
+  }
+  std::mutex mutex;
+  tasks::run_owned(*owned_, threads, [&](int k, int thread, const std::function<void(int)>& done) {
+    const std::int64_t t0 = record ? now_ns() : 0;
+    if (owned_->async[k]) {
+      (*async)(tasks_[k], [&done, &mutex, record, records, k, thread, t0] {
+        if (record) {
+          const std::int64_t t1 = now_ns();
+          std::lock_guard<std::mutex> lock(mutex);
+          records->push_back({k, thread, t0, t1});
+        }
+        done(k);
+      });
+      return;
+    }
+    body(tasks_[k]);
+    if (!record) return;
+    const std::int64_t t1 = now_ns();
+    std::lock_guard<std::mutex> lock(mutex);
+    records->push_back({k, thread, t0, t1});
+  });
 }
 
 void TaskGraph::start_async(Flow* f, int id) {

@@ -1,8 +1,8 @@
 #pragma once
-// A task graph: one node per task, an edge per dependency, run on oneTBB's flow graph or, for
-// debugging, serially in index order (and, in ThreadSanitizer builds, on the plain threads of
-// tasks/thread_executor.hpp). The graph knows nothing of what a step does: the step's
-// recipe (tasks/recipe.hpp) builds it from shapes and passes with the helpers below.
+// A task graph: one node per task, an edge per dependency, run on owner queues
+// (tasks/owner_queues.hpp), on oneTBB's flow graph, or, for debugging, serially in index order.
+// The graph knows nothing of what a step does: the step's recipe (tasks/recipe.hpp) builds it
+// from shapes and passes with the helpers below.
 // Pair tasks that share a cell are chained in a fixed order (a "conflict edge"), so that no two
 // tasks writing the same cell run together: race-free without locks, exactly conservative, and
 // bitwise reproducible whatever the thread count.
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "geometry/cells.hpp"
+#include "tasks/owner_queues.hpp"
 #include "tasks/task_types.hpp"
 
 namespace vpmhd::tasks {
@@ -34,6 +35,10 @@ struct TaskRecord {  // one executed task, for the dumps
   std::int64_t start_ns, end_ns;
 };
 
+// How a graph's tasks are run (`Runtime.scheduler`, `Runtime.serial`). ThreadSanitizer builds
+// run flow_graph as owner_queues: the sanitizer cannot see oneTBB's hand-offs between threads.
+enum class Executor { serial, owner_queues, flow_graph };
+
 class TaskGraph {
  public:
   TaskGraph();
@@ -44,27 +49,33 @@ class TaskGraph {
   int add(const Task& t);
   void edge(int from, int to) { edges_.push_back({from, to}); }
   void finalise();  // drop duplicate edges; no task or edge may be added afterwards
+  // The thread that owns each top cell under owner queues (a task belongs to its first cell's).
+  void set_domains(std::vector<int> owner_of_cell) { domains_ = std::move(owner_of_cell); }
 
   const std::vector<Task>& tasks() const { return tasks_; }
   const std::vector<std::pair<int, int>>& edges() const { return edges_; }
 
-  // Run every task once: through the oneTBB flow graph, or one after another in index order
-  // (a topological order) when `serial` is set. With `record`, each task's thread and
-  // start/end times are appended to `records` (thread-safe).
+  // Run every task once, on the owner queues or the oneTBB flow graph (threads: oneTBB's
+  // max_allowed_parallelism), or one after another in index order (a topological order). With
+  // `record`, each task's thread and start/end times are appended to `records` (thread-safe).
   // recv tasks (Shape::recv) are asynchronous when `async` is given: async(task, done) starts
   // them and returns; whoever completes them calls done() (from any thread), and their
   // successors run after that. Serially, and without `async`, body() runs them to completion.
   using Done = std::function<void()>;
   using AsyncBody = std::function<void(const Task&, Done)>;
-  void run(const std::function<void(const Task&)>& body, bool serial, bool record, std::vector<TaskRecord>* records,
+  void run(const std::function<void(const Task&)>& body, Executor exec, bool record, std::vector<TaskRecord>* records,
            const AsyncBody* async = nullptr);
 
  private:
   struct Flow;
   void start_async(Flow* f, int id);
+  void run_owned(const std::function<void(const Task&)>& body, bool record, std::vector<TaskRecord>* records,
+                 const AsyncBody* async);
   std::vector<Task> tasks_;
   std::vector<std::pair<int, int>> edges_;
+  std::vector<int> domains_;
   std::unique_ptr<Flow> flow_;
+  std::unique_ptr<OwnedGraph> owned_;
 };
 
 // Building blocks of a recipe over the top cells of `cells`. `active` flags the cells that hold

@@ -1,23 +1,31 @@
 // The task runtime as the dumps see it: the Chrome trace is well-formed and lists every task once,
 // every task ran once and after all of its predecessors, the VP smoothing and the flux pass
-// really overlap (no barrier between them), results do not depend on the thread count for any
-// MHD scheme, and nothing is recorded when no step is dumped.
+// really overlap (no barrier between them), results do not depend on the thread count or the
+// scheduler for any MHD scheme, and nothing is recorded when no step is dumped. The owner
+// queues on their own: dependencies, asynchronous completions and a failing task.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <limits>
+#include <mutex>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
 #include "harness.hpp"
 #include "tasks/graph.hpp"
+#include "tasks/owner_queues.hpp"
 #include "time/simulation.hpp"
 
 using namespace vpmhd;
@@ -113,16 +121,18 @@ std::int64_t both_running(const std::vector<std::pair<std::int64_t, std::int64_t
 
 TEST_CASE("a dumped VP step is a well-formed trace in dependency order with smoothing and fluxes overlapping",
           "[regression][tasks]") {
+  const std::string scheduler = GENERATE(as<std::string>{}, "owner_queues", "flow_graph");
+  INFO("Runtime.scheduler=" << scheduler);
   test::TempDir dir;
   RunOptions o;
   o.quiet = true;
   o.write_output = true;
   o.dump_steps = {3};
-  auto r = make_run(
-      "orszag_tang_2d",
-      {"Scene.resolution=64", "MHD.scheme=vp", "Runtime.threads=2", "TimeIntegration.max_steps=3",
-       "Snapshots.directory=" + dir.path.string(), "Snapshots.write_initial=false", "Snapshots.write_final=false"},
-      o);
+  auto r = make_run("orszag_tang_2d",
+                    {"Scene.resolution=64", "MHD.scheme=vp", "Runtime.threads=2", "TimeIntegration.max_steps=3",
+                     "Runtime.scheduler=" + scheduler, "Snapshots.directory=" + dir.path.string(),
+                     "Snapshots.write_initial=false", "Snapshots.write_final=false"},
+                    o);
   REQUIRE(r.sim->run() == 0);
   REQUIRE(r.sim->steps_done() == 3);  // the dumped step is the last one run: records are step 3's
   const auto& gt = r.sim->graph_tasks();
@@ -201,27 +211,26 @@ TEST_CASE("a dumped VP step is a well-formed trace in dependency order with smoo
     const std::int64_t overlap = both_running(smooth, flux);
     WARN(early << " of " << flux.size() << " flux tasks started before the last of " << smooth.size()
                << " vp_smooth tasks ended; vp_smooth and flux ran at the same time for " << overlap * 1e-3 << " us");
-#ifndef VPMHD_THREAD_SANITIZER
-    // oneTBB runs a flux task as soon as its cells' smoothing is done. The plain FIFO executor of
-    // ThreadSanitizer builds (tasks/thread_executor.hpp) runs ready tasks in the order they became
-    // ready, which promises no overlap; there the trace is checked for order only.
+    // Both schedulers run a flux task as soon as its cells' smoothing is done.
     CHECK(early > 0);
-#endif
   }
 }
 
-TEST_CASE("1 and 2 threads give identical results for every MHD scheme", "[regression][tasks]") {
-  auto run = [](const std::string& scheme, int threads) {
+TEST_CASE("1 and 2 threads give identical results for every MHD scheme and either scheduler", "[regression][tasks]") {
+  auto run = [](const std::string& scheme, int threads, const char* scheduler) {
     auto r = make_run("orszag_tang_2d",
                       {"Scene.resolution=32", "MHD.scheme=" + scheme, "TimeIntegration.max_steps=20",
-                       "Runtime.threads=" + std::to_string(threads), "Runtime.task_size=64"},
+                       "Runtime.threads=" + std::to_string(threads), "Runtime.task_size=64",
+                       std::string("Runtime.scheduler=") + scheduler},
                       quiet_options());
     while (r.sim->step()) {}
     REQUIRE(r.sim->steps_done() == 20);
     return r.sim->export_datasets();
   };
+  const char* scheduler = GENERATE("owner_queues", "flow_graph");
   for (const char* scheme : {"direct", "cg", "vp", "ep"}) {
-    const auto a = run(scheme, 1), b = run(scheme, 2);
+    INFO("two threads on " << scheduler << " against one on owner_queues");
+    const auto a = run(scheme, 1, "owner_queues"), b = run(scheme, 2, scheduler);
     REQUIRE(a.size() == b.size());
     double worst = 0;
     std::string worst_name = "-";
@@ -279,5 +288,101 @@ TEST_CASE("nothing is recorded when no step is dumped", "[unit][tasks]") {
     CHECK(r.sim->task_records().size() == r.sim->graph_tasks().size());
     r.sim->step();
     CHECK(r.sim->task_records().empty());
+  }
+}
+
+namespace {
+
+// A layered random graph: task k depends on up to three earlier tasks; owners alternate in blocks.
+tasks::OwnedGraph random_graph(int n, unsigned seed, std::vector<std::pair<int, int>>& edges,
+                               std::vector<char> async = {}) {
+  unsigned x = seed;
+  auto next = [&x] { return x = x * 1664525u + 1013904223u; };
+  for (int k = 1; k < n; ++k)
+    for (int e = 0; e < 3; ++e)
+      if (next() % 4) edges.push_back({static_cast<int>(next() % k), k});
+  std::vector<int> owner(n);
+  for (int k = 0; k < n; ++k) owner[k] = (k / 37) % 2;
+  std::vector<char> urgent(n, 0);
+  for (int k = 0; k < n; k += 11) urgent[k] = 1;
+  if (async.empty()) async.assign(n, 0);
+  return tasks::owned_graph(n, edges, owner, urgent, async);
+}
+
+}  // namespace
+
+TEST_CASE("owner queues run every task once, after its predecessors, whatever the thread count", "[unit][tasks]") {
+  const int threads = GENERATE(1, 2, 3);
+  INFO(threads << " threads");
+  const int n = 3000;
+  std::vector<std::pair<int, int>> edges;
+  const tasks::OwnedGraph g = random_graph(n, 12345u, edges);
+  std::atomic<long> clock{0};
+  std::vector<long> start(n, -1), end(n, -1);
+  std::vector<std::atomic<int>> runs(n);
+  for (int rep = 0; rep < 3; ++rep) {  // the pool is reused from graph to graph
+    for (auto& r : runs) r.store(0);
+    tasks::run_owned(g, threads, [&](int k, int, const std::function<void(int)>&) {
+      start[k] = clock.fetch_add(1);
+      runs[k].fetch_add(1);
+      end[k] = clock.fetch_add(1);
+    });
+    long once = 0, early = 0;
+    for (int k = 0; k < n; ++k) once += runs[k].load() == 1;
+    for (auto [a, b] : edges) early += start[b] < end[a];
+    CHECK(once == n);
+    CHECK(early == 0);
+  }
+}
+
+TEST_CASE("owner queues wait for asynchronous tasks completed on another thread and rethrow a task's exception",
+          "[unit][tasks]") {
+  const int n = 500;
+  std::vector<char> async(n, 0);
+  for (int k = 5; k < n; k += 50) async[k] = 1;
+  std::vector<std::pair<int, int>> edges;
+  const tasks::OwnedGraph g = random_graph(n, 777u, edges, async);
+
+  SECTION("an asynchronous task's successors start only after its completion") {
+    std::vector<std::thread> completers;
+    std::mutex m;
+    std::atomic<long> clock{0};
+    std::vector<long> start(n, -1), end(n, -1);
+    tasks::run_owned(g, 2, [&](int k, int, const std::function<void(int)>& done) {
+      start[k] = clock.fetch_add(1);
+      if (!g.async[k]) {
+        end[k] = clock.fetch_add(1);
+        return;
+      }
+      std::lock_guard<std::mutex> lock(m);
+      completers.emplace_back([&, k] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        end[k] = clock.fetch_add(1);
+        done(k);
+      });
+    });
+    for (auto& t : completers) t.join();
+    long early = 0, missing = 0;
+    for (int k = 0; k < n; ++k) missing += end[k] < 0;
+    for (auto [a, b] : edges) early += start[b] < end[a];
+    CHECK(missing == 0);
+    CHECK(early == 0);
+  }
+
+  SECTION("a throwing task stops the run and its exception reaches the caller") {
+    std::atomic<int> ran{0};
+    std::vector<char> plain(n, 0);
+    std::vector<std::pair<int, int>> e2;
+    const tasks::OwnedGraph h = random_graph(n, 777u, e2, plain);
+    REQUIRE(h.succ_first[101] > h.succ_first[100]);  // task 100 has successors that must not run
+    auto body = [&](int k, int, const std::function<void(int)>&) {
+      ran.fetch_add(1);
+      if (k == 100) throw std::runtime_error("task 100 failed");
+    };
+    CHECK_THROWS_WITH(tasks::run_owned(h, 2, body), "task 100 failed");
+    CHECK(ran.load() < n);  // the tasks after 100 in its chain of successors never ran
+    ran.store(0);
+    tasks::run_owned(h, 2, [&](int, int, const std::function<void(int)>&) { ran.fetch_add(1); });
+    CHECK(ran.load() == n);  // and the pool is usable again
   }
 }

@@ -147,6 +147,10 @@ std::vector<ParamSpec> build() {
       integer("Runtime.cell_split_size", "32", 1, 1e6, "max particles in a tree leaf"),
       integer("Runtime.task_size", "256", 1, 1e7, "target particles per top-level cell"),
       flag("Runtime.serial", "false", "run tasks one after another in a fixed order, for debugging"),
+      text("Runtime.scheduler", "owner_queues",
+           "owner_queues: each thread runs the tasks of its own cells first; flow_graph: oneTBB's flow graph "
+           "runs a ready task on any free thread",
+           {"owner_queues", "flow_graph"}),
       flag("Runtime.order_independent_sums", "false",
            "compensated neighbour sums: the same bits in any summation order (mirror-symmetric scenes stay "
            "symmetric), at about a fifth more run time"),

@@ -59,6 +59,10 @@ class Engine final : public Simulation {
       control_ = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                        static_cast<std::size_t>(threads));
     serial_ = prm.get_bool("Runtime.serial");
+    if (serial_)
+      executor_ = tasks::Executor::serial;
+    else if (prm.get_string("Runtime.scheduler") == "flow_graph")
+      executor_ = tasks::Executor::flow_graph;
     split_size_ = static_cast<int>(prm.get_int("Runtime.cell_split_size"));
     task_size_ = static_cast<int>(prm.get_int("Runtime.task_size"));
     max_steps_ = prm.get_int("TimeIntegration.max_steps");
@@ -460,7 +464,7 @@ class Engine final : public Simulation {
     const tasks::TaskGraph::AsyncBody async = [&](const tasks::Task& t, tasks::TaskGraph::Done done) {
       ex->recv_async(t, std::move(done));
     };
-    graph->run(body, serial_, record, &records_, ex && !serial_ ? &async : nullptr);
+    graph->run(body, executor_, record, &records_, ex && !serial_ ? &async : nullptr);
     if (ex) {
       const auto t0 = clock::now();
       ex->finish();
@@ -495,6 +499,7 @@ class Engine final : public Simulation {
   std::unique_ptr<io::RunOutput> out_;
   std::vector<long> dump_steps_;
   bool global_step_ = true, serial_ = false, floor_stop_ = false;
+  tasks::Executor executor_ = tasks::Executor::owner_queues;
   int split_size_ = 32, task_size_ = 256;
   long max_steps_ = 0;
   double dt_min_ = 0, dt_max_ = 1e30;

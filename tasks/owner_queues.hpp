@@ -1,0 +1,39 @@
+#pragma once
+// Owner queues: the graph's tasks on a pool of plain threads, each top cell owned by one of them
+// (SWIFT's per-thread queues; Schaller et al. 2016, Sec. 3). A task that becomes ready goes to
+// the queue of its first cell's owner; a thread takes the newest task of its own queue and, only
+// when that is empty, the oldest of another's. A cell's particles then stay in one core's caches
+// from pass to pass, where a scheduler that hands each ready task to whichever thread is free
+// moves them between cores several times a step; on two cores that costs more than the idle
+// time it saves (docs/performance.md, "Where two threads lose").
+// Which thread runs a task never changes a result: tasks that write the same cell are chained
+// by the graph's edges, so every sum is taken in the same order.
+// The pool is the process's; its threads sleep between graphs. Its synchronisation is mutexes
+// and atomics only, which ThreadSanitizer sees, so sanitizer builds run every graph on it.
+#include <functional>
+#include <utility>
+#include <vector>
+
+namespace vpmhd::tasks {
+
+struct OwnedGraph {
+  int n = 0;
+  std::vector<int> succ_first, succ;  // successors of task k: succ[succ_first[k] .. succ_first[k + 1])
+  std::vector<int> npred;             // predecessors per task
+  std::vector<int> owner;             // owning thread per task
+  std::vector<char> urgent;           // taken before the others of its queue
+  std::vector<char> async;            // started by the body, completed by whoever calls done
+};
+
+// Builds the successor lists from `edges` (from, to).
+OwnedGraph owned_graph(int n, const std::vector<std::pair<int, int>>& edges, std::vector<int> owner,
+                       std::vector<char> urgent, std::vector<char> async);
+
+// Runs every task of `g` once, each after its predecessors, on `threads` threads (the caller's
+// is thread 0). run_one(k, thread) runs task k; for an asynchronous task it must arrange for
+// done(k) to be called, from any thread, once the task has finished. The first exception a
+// task throws stops the run (tasks already started finish) and is rethrown here.
+using RunOne = std::function<void(int task, int thread, const std::function<void(int)>& done)>;
+void run_owned(const OwnedGraph& g, int threads, const RunOne& run_one);
+
+}  // namespace vpmhd::tasks
