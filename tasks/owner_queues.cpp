@@ -131,8 +131,6 @@ class Job {
 // The process's threads beyond the caller's. They wait for a job between graphs.
 class Pool {
  public:
-  ~Pool() { resize(0); }
-
   void run(Job& job, int threads) {
     std::lock_guard<std::mutex> one_at_a_time(run_mutex_);
     if (static_cast<int>(threads_.size()) != threads - 1) resize(threads - 1);
@@ -193,7 +191,10 @@ class Pool {
 }  // namespace
 
 void run_owned(const OwnedGraph& g, int threads, const RunOne& run_one) {
-  static Pool pool;
+  // Never destroyed: a task may end the process (std::exit after an MPI abort, a fault
+  // injection) while the other threads are still in its graph, and a destructor joining them
+  // would wait for ever.
+  static Pool& pool = *new Pool;
   threads = std::max(1, threads);
   Job job(g, threads, run_one);
   if (threads == 1) {
