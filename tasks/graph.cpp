@@ -111,7 +111,8 @@ void TaskGraph::run(const std::function<void(const Task&)>& body, Executor exec,
 void TaskGraph::run_owned(const std::function<void(const Task&)>& body, bool record, std::vector<TaskRecord>* records,
                           const AsyncBody* async) {
   const int threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-  if (!owned_) {
+  if (!owned_ || owned_async_ != (async != nullptr)) {
+    owned_async_ = async != nullptr;
     const int n = static_cast<int>(tasks_.size());
     std::vector<int> owner(n, 0);
     std::vector<char> urgent(n, 0), is_async(n, 0);
