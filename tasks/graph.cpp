@@ -17,6 +17,17 @@ std::int64_t now_ns() {
       .count();
 }
 
+namespace {
+
+// Appends a task that started at t0 and ends now; several threads may append at once.
+void append_record(std::mutex& m, std::vector<TaskRecord>* records, int task, int thread, std::int64_t t0) {
+  const std::int64_t t1 = now_ns();
+  std::lock_guard<std::mutex> lock(m);
+  records->push_back({task, thread, t0, t1});
+}
+
+}  // namespace
+
 struct TaskGraph::Flow {
   using msg = tbb::flow::continue_msg;
   using node_t = tbb::flow::continue_node<msg>;
@@ -82,10 +93,7 @@ void TaskGraph::run(const std::function<void(const Task&)>& body, Executor exec,
         }
         const std::int64_t t0 = now_ns();
         (*f->body)(tasks_[id]);
-        const std::int64_t t1 = now_ns();
-        const int thread = tbb::this_task_arena::current_thread_index();
-        std::lock_guard<std::mutex> lock(f->mutex);
-        f->records->push_back({id, thread, t0, t1});
+        append_record(f->mutex, f->records, id, tbb::this_task_arena::current_thread_index(), t0);
       }, prio));
       f->out[k] = f->nodes.back().get();
       if (!is_async) continue;
@@ -111,39 +119,30 @@ void TaskGraph::run(const std::function<void(const Task&)>& body, Executor exec,
 void TaskGraph::run_owned(const std::function<void(const Task&)>& body, bool record, std::vector<TaskRecord>* records,
                           const AsyncBody* async) {
   const int threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-  if (!owned_ || owned_async_ != (async != nullptr)) {
-    owned_async_ = async != nullptr;
+  if (!owned_) {
     const int n = static_cast<int>(tasks_.size());
     std::vector<int> owner(n, 0);
-    std::vector<char> urgent(n, 0), is_async(n, 0);
+    std::vector<char> urgent(n, 0);
     for (int k = 0; k < n; ++k) {
       const Task& t = tasks_[k];
       if (t.ci >= 0 && t.ci < static_cast<int>(domains_.size())) owner[k] = domains_[t.ci];
       urgent[k] = t.urgent;
-      is_async[k] = async && t.type.shape == Shape::recv;
     }
-    owned_ =
-        std::make_unique<OwnedGraph>(owned_graph(n, edges_, std::move(owner), std::move(urgent), std::move(is_async)));
+    owned_ = std::make_unique<OwnedGraph>(owned_graph(n, edges_, std::move(owner), std::move(urgent)));
   }
   std::mutex mutex;
   tasks::run_owned(*owned_, threads, [&](int k, int thread, const std::function<void(int)>& done) {
     const std::int64_t t0 = record ? now_ns() : 0;
-    if (owned_->async[k]) {
+    if (async && tasks_[k].type.shape == Shape::recv) {
       (*async)(tasks_[k], [&done, &mutex, record, records, k, thread, t0] {
-        if (record) {
-          const std::int64_t t1 = now_ns();
-          std::lock_guard<std::mutex> lock(mutex);
-          records->push_back({k, thread, t0, t1});
-        }
+        if (record) append_record(mutex, records, k, thread, t0);
         done(k);
       });
-      return;
+      return false;
     }
     body(tasks_[k]);
-    if (!record) return;
-    const std::int64_t t1 = now_ns();
-    std::lock_guard<std::mutex> lock(mutex);
-    records->push_back({k, thread, t0, t1});
+    if (record) append_record(mutex, records, k, thread, t0);
+    return true;
   });
 }
 
@@ -152,11 +151,7 @@ void TaskGraph::start_async(Flow* f, int id) {
   const std::int64_t t0 = f->record ? now_ns() : 0;
   const int thread = tbb::this_task_arena::current_thread_index();
   (*f->async)(tasks_[id], [f, id, t0, thread] {
-    if (f->record) {
-      const std::int64_t t1 = now_ns();
-      std::lock_guard<std::mutex> lock(f->mutex);
-      f->records->push_back({id, thread, t0, t1});
-    }
+    if (f->record) append_record(f->mutex, f->records, id, thread, t0);
     f->done_nodes[id]->try_put(Flow::msg());
     f->g.release_wait();
   });

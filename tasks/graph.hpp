@@ -76,7 +76,6 @@ class TaskGraph {
   std::vector<int> domains_;
   std::unique_ptr<Flow> flow_;
   std::unique_ptr<OwnedGraph> owned_;
-  bool owned_async_ = false;  // whether owned_ starts recv tasks asynchronously
 };
 
 // Building blocks of a recipe over the top cells of `cells`. `active` flags the cells that hold

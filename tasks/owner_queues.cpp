@@ -12,7 +12,7 @@
 namespace vpmhd::tasks {
 
 OwnedGraph owned_graph(int n, const std::vector<std::pair<int, int>>& edges, std::vector<int> owner,
-                       std::vector<char> urgent, std::vector<char> async) {
+                       std::vector<char> urgent) {
   OwnedGraph g;
   g.n = n;
   g.npred.assign(n, 0);
@@ -27,7 +27,6 @@ OwnedGraph owned_graph(int n, const std::vector<std::pair<int, int>>& edges, std
   for (auto [a, b] : edges) g.succ[fill[a]++] = b;
   g.owner = std::move(owner);
   g.urgent = std::move(urgent);
-  g.async = std::move(async);
   return g;
 }
 
@@ -53,13 +52,14 @@ class Job {
         std::this_thread::yield();
         continue;
       }
+      bool finished;
       try {
-        run_one_(k, thread, done_);
+        finished = run_one_(k, thread, done_);
       } catch (...) {
         fail(std::current_exception());
         return;
       }
-      if (!g_.async[k]) complete(k);
+      if (finished) complete(k);
     }
   }
 

@@ -22,18 +22,18 @@ struct OwnedGraph {
   std::vector<int> npred;             // predecessors per task
   std::vector<int> owner;             // owning thread per task
   std::vector<char> urgent;           // taken before the others of its queue
-  std::vector<char> async;            // started by the body, completed by whoever calls done
 };
 
 // Builds the successor lists from `edges` (from, to).
 OwnedGraph owned_graph(int n, const std::vector<std::pair<int, int>>& edges, std::vector<int> owner,
-                       std::vector<char> urgent, std::vector<char> async);
+                       std::vector<char> urgent);
 
 // Runs every task of `g` once, each after its predecessors, on `threads` threads (the caller's
-// is thread 0). run_one(k, thread) runs task k; for an asynchronous task it must arrange for
-// done(k) to be called, from any thread, once the task has finished. The first exception a
-// task throws stops the run (tasks already started finish) and is rethrown here.
-using RunOne = std::function<void(int task, int thread, const std::function<void(int)>& done)>;
+// is thread 0). run_one(k, thread, done) runs task k and returns true; or it starts an
+// asynchronous task, returns false and arranges for done(k) to be called, from any thread,
+// once the task has finished. The first exception a task throws stops the run (tasks already
+// started finish) and is rethrown here.
+using RunOne = std::function<bool(int task, int thread, const std::function<void(int)>& done)>;
 void run_owned(const OwnedGraph& g, int threads, const RunOne& run_one);
 
 }  // namespace vpmhd::tasks

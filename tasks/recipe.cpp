@@ -1,9 +1,5 @@
 #include "tasks/recipe.hpp"
 
-#include <tbb/global_control.h>
-
-#include "parallel/domain.hpp"
-
 namespace vpmhd::tasks {
 
 std::unique_ptr<TaskGraph> step_graph(const Cells& cs, const std::vector<const Pass*>& scheme_passes,
@@ -20,12 +16,6 @@ std::unique_ptr<TaskGraph> step_graph(const Cells& cs, const std::vector<const P
   const std::vector<int> flux = b.neighbour_pass(pass::flux, entry);
   b.per_cell({Shape::end_flux, Shape::kick, Shape::timestep}, b.active(), flux);
   g->finalise();
-  // Thread domains as rank domains are drawn: contiguous along the cells' Morton curve, equal in
-  // particles, so that few cells lie on a border between two threads.
-  const int threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-  std::vector<double> weight(cs.n_top, 0.0);
-  for (int c = 0; c < cs.n_top; ++c) weight[c] = cs.cells[c].count;
-  g->set_domains(parallel::partition_sfc(cs, weight, threads));
   return g;
 }
 

@@ -294,8 +294,7 @@ TEST_CASE("nothing is recorded when no step is dumped", "[unit][tasks]") {
 namespace {
 
 // A layered random graph: task k depends on up to three earlier tasks; owners alternate in blocks.
-tasks::OwnedGraph random_graph(int n, unsigned seed, std::vector<std::pair<int, int>>& edges,
-                               std::vector<char> async = {}) {
+tasks::OwnedGraph random_graph(int n, unsigned seed, std::vector<std::pair<int, int>>& edges) {
   unsigned x = seed;
   auto next = [&x] { return x = x * 1664525u + 1013904223u; };
   for (int k = 1; k < n; ++k)
@@ -305,8 +304,7 @@ tasks::OwnedGraph random_graph(int n, unsigned seed, std::vector<std::pair<int, 
   for (int k = 0; k < n; ++k) owner[k] = (k / 37) % 2;
   std::vector<char> urgent(n, 0);
   for (int k = 0; k < n; k += 11) urgent[k] = 1;
-  if (async.empty()) async.assign(n, 0);
-  return tasks::owned_graph(n, edges, owner, urgent, async);
+  return tasks::owned_graph(n, edges, owner, urgent);
 }
 
 }  // namespace
@@ -326,6 +324,7 @@ TEST_CASE("owner queues run every task once, after its predecessors, whatever th
       start[k] = clock.fetch_add(1);
       runs[k].fetch_add(1);
       end[k] = clock.fetch_add(1);
+      return true;
     });
     long once = 0, early = 0;
     for (int k = 0; k < n; ++k) once += runs[k].load() == 1;
@@ -341,7 +340,7 @@ TEST_CASE("owner queues wait for asynchronous tasks completed on another thread 
   std::vector<char> async(n, 0);
   for (int k = 5; k < n; k += 50) async[k] = 1;
   std::vector<std::pair<int, int>> edges;
-  const tasks::OwnedGraph g = random_graph(n, 777u, edges, async);
+  const tasks::OwnedGraph g = random_graph(n, 777u, edges);
 
   SECTION("an asynchronous task's successors start only after its completion") {
     std::vector<std::thread> completers;
@@ -350,9 +349,9 @@ TEST_CASE("owner queues wait for asynchronous tasks completed on another thread 
     std::vector<long> start(n, -1), end(n, -1);
     tasks::run_owned(g, 2, [&](int k, int, const std::function<void(int)>& done) {
       start[k] = clock.fetch_add(1);
-      if (!g.async[k]) {
+      if (!async[k]) {
         end[k] = clock.fetch_add(1);
-        return;
+        return true;
       }
       std::lock_guard<std::mutex> lock(m);
       completers.emplace_back([&, k] {
@@ -360,6 +359,7 @@ TEST_CASE("owner queues wait for asynchronous tasks completed on another thread 
         end[k] = clock.fetch_add(1);
         done(k);
       });
+      return false;
     });
     for (auto& t : completers) t.join();
     long early = 0, missing = 0;
@@ -371,18 +371,19 @@ TEST_CASE("owner queues wait for asynchronous tasks completed on another thread 
 
   SECTION("a throwing task stops the run and its exception reaches the caller") {
     std::atomic<int> ran{0};
-    std::vector<char> plain(n, 0);
-    std::vector<std::pair<int, int>> e2;
-    const tasks::OwnedGraph h = random_graph(n, 777u, e2, plain);
-    REQUIRE(h.succ_first[101] > h.succ_first[100]);  // task 100 has successors that must not run
+    REQUIRE(g.succ_first[101] > g.succ_first[100]);  // task 100 has successors that must not run
     auto body = [&](int k, int, const std::function<void(int)>&) {
       ran.fetch_add(1);
       if (k == 100) throw std::runtime_error("task 100 failed");
+      return true;
     };
-    CHECK_THROWS_WITH(tasks::run_owned(h, 2, body), "task 100 failed");
+    CHECK_THROWS_WITH(tasks::run_owned(g, 2, body), "task 100 failed");
     CHECK(ran.load() < n);  // the tasks after 100 in its chain of successors never ran
     ran.store(0);
-    tasks::run_owned(h, 2, [&](int, int, const std::function<void(int)>&) { ran.fetch_add(1); });
+    tasks::run_owned(g, 2, [&](int, int, const std::function<void(int)>&) {
+      ran.fetch_add(1);
+      return true;
+    });
     CHECK(ran.load() == n);  // and the pool is usable again
   }
 }

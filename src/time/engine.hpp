@@ -58,8 +58,7 @@ class Engine final : public Simulation {
     if (threads > 0)
       control_ = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                        static_cast<std::size_t>(threads));
-    serial_ = prm.get_bool("Runtime.serial");
-    if (serial_)
+    if (prm.get_bool("Runtime.serial"))
       executor_ = tasks::Executor::serial;
     else if (prm.get_string("Runtime.scheduler") == "flow_graph")
       executor_ = tasks::Executor::flow_graph;
@@ -142,7 +141,7 @@ class Engine final : public Simulation {
         const Cell& C = cells_.cells[c];
         for (int i = C.first; i < C.first + C.count && !cell_active[c]; ++i) cell_active[c] = p.active(i);
       }
-      partial = tasks::step_graph(cells_, S::passes(cfg_), cell_active, ranks_.own(), ranks_.dests());
+      partial = make_step_graph(cell_active);
     }
     const bool record = std::find(dump_steps_.begin(), dump_steps_.end(), st_.steps + 1) != dump_steps_.end();
     tasks::TaskGraph* graph = partial ? partial.get() : graph_.get();
@@ -256,7 +255,7 @@ class Engine final : public Simulation {
     if (ranks_.on()) ranks_.adopt(cells_, st_.steps);
     for (int d = 0; d < 3; ++d) cfg_.B0[d] = st_.B0[d];
     if (cfg_.shear.on) shear_images(cells_, cfg_.shear);
-    graph_ = tasks::step_graph(cells_, S::passes(cfg_), {}, ranks_.own(), ranks_.dests());
+    rebuild_graph();
     eos_ = end_of_step();
     ic_ = StartupFields{};
     resume_ = std::make_unique<io::OutputCounters>(info.output);
@@ -344,7 +343,7 @@ class Engine final : public Simulation {
     } else {
       cells_ = build_cells(p, st_.box, 1.3 * hmax, task_size_, split_size_);
     }
-    graph_ = tasks::step_graph(cells_, S::passes(cfg_), {}, ranks_.own(), ranks_.dests());
+    rebuild_graph();
     st_.drift_since_rebuild = 0;
   }
 
@@ -407,6 +406,25 @@ class Engine final : public Simulation {
     if (out_) out_->snapshot_written(path, st_.timeline.time(), h.npart, data);
   }
 
+  // A step's graph over the current cells, for the cells flagged active (empty: all).
+  std::unique_ptr<tasks::TaskGraph> make_step_graph(const std::vector<char>& active) const {
+    auto g = tasks::step_graph(cells_, S::passes(cfg_), active, ranks_.own(), ranks_.dests());
+    g->set_domains(thread_domains_);
+    return g;
+  }
+
+  // New cells: the full graph, and the threads' domains that every graph over these cells shares,
+  // drawn as rank domains are (contiguous along the cells' Morton curve, equal in particles) so
+  // that few cells lie on a border between two threads.
+  void rebuild_graph() {
+    const int threads =
+        static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    std::vector<double> weight(cells_.n_top);
+    for (int c = 0; c < cells_.n_top; ++c) weight[c] = cells_.cells[c].count;
+    thread_domains_ = parallel::partition_sfc(cells_, weight, threads);
+    graph_ = make_step_graph({});
+  }
+
   double min_cell_width() const {
     double w = 1e300;
     for (int d = 0; d < Dim; ++d) w = std::min(w, cells_.width[d]);
@@ -439,7 +457,8 @@ class Engine final : public Simulation {
     records_.clear();
     std::unique_ptr<parallel::StepExchange> ex;
     if (ranks_.on())
-      ex = std::make_unique<parallel::StepExchange>(ranks_.domain(), st_.p, cells_, graph->tasks(), !serial_);
+      ex = std::make_unique<parallel::StepExchange>(ranks_.domain(), st_.p, cells_, graph->tasks(),
+                                                    executor_ != tasks::Executor::serial);
     const std::function<void(const tasks::Task&)> body = [&](const tasks::Task& t) {
       if (t.type.shape == tasks::Shape::send) {
         ex->send(t);
@@ -464,7 +483,7 @@ class Engine final : public Simulation {
     const tasks::TaskGraph::AsyncBody async = [&](const tasks::Task& t, tasks::TaskGraph::Done done) {
       ex->recv_async(t, std::move(done));
     };
-    graph->run(body, executor_, record, &records_, ex && !serial_ ? &async : nullptr);
+    graph->run(body, executor_, record, &records_, ex && executor_ != tasks::Executor::serial ? &async : nullptr);
     if (ex) {
       const auto t0 = clock::now();
       ex->finish();
@@ -498,8 +517,9 @@ class Engine final : public Simulation {
   std::unique_ptr<tbb::global_control> control_;
   std::unique_ptr<io::RunOutput> out_;
   std::vector<long> dump_steps_;
-  bool global_step_ = true, serial_ = false, floor_stop_ = false;
+  bool global_step_ = true, floor_stop_ = false;
   tasks::Executor executor_ = tasks::Executor::owner_queues;
+  std::vector<int> thread_domains_;  // owning thread per top cell, under owner queues
   int split_size_ = 32, task_size_ = 256;
   long max_steps_ = 0;
   double dt_min_ = 0, dt_max_ = 1e30;
