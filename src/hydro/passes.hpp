@@ -19,6 +19,7 @@
 #include "geometry/walk.hpp"
 #include "hydro/config.hpp"
 #include "hydro/face.hpp"
+#include "hydro/face_batch.hpp"
 #include "hydro/slopes.hpp"
 #include "kernels/kernels.hpp"
 
@@ -281,15 +282,44 @@ struct Passes {
 
   // ---------------------------------------------------------------- fluxes (Eq. 10, 26)
   void flux_self(int c) {
-    pairs().template self_task<Dim>(c, ActiveMask{p}, [&](int i, int j, const double* dx, double r2, bool ui, bool uj) {
-      flux_ij(i, j, dx, r2, ui, uj);
-    });
+    faces([&](auto& fn) { pairs().template self_task<Dim>(c, ActiveMask{p}, fn); });
   }
   void flux_pair(const CellPair& pr) {
     if (pr.image.transforms) return flux_pair_seen(pr);
-    pairs().template pair_task<Dim>(
-        pr, ActiveMask{p},
-        [&](int i, int j, const double* dx, double r2, bool ui, bool uj) { flux_ij(i, j, dx, r2, ui, uj); });
+    faces([&](auto& fn) { pairs().template pair_task<Dim>(pr, ActiveMask{p}, fn); });
+  }
+  // The faces of one task, in the walk's order, solved in batches where the scheme's faces
+  // have a batched form (face_batch.hpp); the exchanges are applied face by face in that order.
+  template <class Walk>
+  void faces(Walk&& walk) {
+    if (!(S::batched_faces && !cfg.mfv && cfg.pairwise_limiter)) {
+      auto one = [&](int i, int j, const double* dx, double r2, bool ui, bool uj) { flux_ij(i, j, dx, r2, ui, uj); };
+      return walk(one);
+    }
+    FaceBatch<Dim> b;
+    auto batch = [&](int i, int j, const double* dx, double r2, bool ui, bool uj) {
+      b.add(i, j, dx, r2, ui, uj);
+      if (b.full()) flush_faces(b);
+    };
+    walk(batch);
+    if (b.n) flush_faces(b);
+  }
+  void flush_faces(FaceBatch<Dim>& b) {
+    solve_faces(b, p, K, cfg);
+    for (int l = 0; l < b.n; ++l) {
+      if (b.status[l] == Lane::no_face) continue;
+      if (b.status[l] == Lane::scalar) {
+        const double dx[3] = {b.dx[0][l], b.dx[1][l], b.dx[2][l]};
+        flux_ij(b.i[l], b.j[l], dx, b.r2[l], b.ai[l], b.aj[l]);
+        continue;
+      }
+      FaceFlux ff;
+      for (int k = 0; k < N_CONS_MAX; ++k) ff.F[k] = b.F[k][l];
+      ff.vsig = b.vsig[l], ff.Bn = b.Bn[l], ff.Bn_own = b.Bn_own[l], ff.psi = b.psi[l];
+      const double A[3] = {b.A[0][l], b.A[1][l], b.A[2][l]};
+      exchange(b.i[l], b.j[l], b.ai[l], b.aj[l], A, b.amag[l], ff);
+    }
+    b.n = 0;
   }
   void flux_pair_seen(const CellPair& pr) {
     pairs().template pair_task<Dim>(pr, ActiveMask{p},
@@ -320,6 +350,11 @@ struct Passes {
     if (!ok)
       throw std::runtime_error("Riemann solver failed at the face between particles " + std::to_string(p.id[i]) +
                                " and " + std::to_string(p.id[j]) + " even with first-order states");
+    exchange<Seen>(i, j, ai, aj, Aij, amag, ff, img);
+  }
+  template <bool Seen = false>
+  inline void exchange(int i, int j, bool ai, bool aj, const double* Aij, double amag, const FaceFlux& ff,
+                       const Image* img = nullptr) {
     // An inactive particle banks its share until its own kick, so mixed bins stay conservative.
     const double dt_pair = exchange_window(i, j);
     constexpr int nc = S::n_cons;  // = p.n_cons

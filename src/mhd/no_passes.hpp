@@ -9,6 +9,9 @@
 namespace vpmhd::mhd {
 
 struct NoPasses {
+  // Whether the flux pass may solve this scheme's faces in batches (hydro/face_batch.hpp),
+  // which hard-code FieldFaces' face hooks.
+  static constexpr bool batched_faces = false;
   static std::vector<const tasks::Pass*> passes(const PhysicsConfig&) { return {}; }
   template <int Dim, class P>
   static void pass_self(P&, const tasks::Pass&, int) {}

@@ -22,6 +22,7 @@ namespace vpmhd::mhd {
 // The face physics shared by every scheme that carries a magnetic field.
 struct FieldFaces : NoPasses {
   static constexpr bool has_B = true;
+  static constexpr bool batched_faces = true;  // a scheme overriding a face hook below sets false
   static constexpr int n_cons = N_CONS_MAX;
 
   static constexpr int n_prim = N_PRIM_MAX;
