@@ -1,9 +1,9 @@
 #pragma once
 // Faces solved W at a time: the effective face of Eq. 10, the reconstruction and pairwise
 // limiter, Eq. 15-16's normal field and HLLD's Lagrangian flux (Miyoshi & Kusano 2005, eqs.
-// 38-63; face.hpp and hlld.hpp), written lane by lane in loops the compiler vectorises. The
-// scalar face is instruction-bound, not memory-bound (docs/performance.md, "Roofline"): one
-// face per instruction stream leaves the packed units idle.
+// 38-63; face.hpp and hlld.hpp), on packs of two faces (core/simd.hpp). The scalar face is
+// instruction-bound, not memory-bound (docs/performance.md, "Roofline"): one face per
+// instruction stream leaves half of each packed register idle.
 //
 // Each lane repeats the scalar code's operations in the scalar code's order, so a face's flux
 // is the scalar one bit for bit. Where the scalar code would branch off its common path (an
@@ -28,7 +28,6 @@ enum class Lane : unsigned char { solved, no_face, scalar };
 template <int Dim, int W = 4>
 struct FaceBatch {
   static_assert(W % simd::width == 0);
-  static constexpr int lanes = W;
   int n = 0;
   int i[W], j[W];
   bool ai[W], aj[W];

@@ -32,6 +32,7 @@ concept MhdScheme = requires(Particles& p, const Particles& cp, const PhysicsCon
                              const std::array<double, 3>& B) {
   { S::name } -> std::convertible_to<const char*>;
   { S::has_B } -> std::convertible_to<bool>;
+  { S::batched_faces } -> std::convertible_to<bool>;  // FieldFaces' face hooks, as face_batch.hpp solves them
   { S::n_cons } -> std::convertible_to<int>;
   { S::n_prim } -> std::convertible_to<int>;
   { S::dedner_cr } -> std::convertible_to<double>;        // MHD.dedner_cr = -1
