@@ -437,7 +437,8 @@ inline void to_lab(FaceBatch<Dim, W>& b, const PhysicsConfig& cfg, Work<Dim, W>&
 
 // Solves the batch's faces; a lane left `scalar` is for face_flux to solve.
 template <int Dim, int W>
-[[gnu::flatten]] void solve_faces(FaceBatch<Dim, W>& b, const Particles& p, const Kernel<Dim>& K, const PhysicsConfig& cfg) {
+[[gnu::flatten]] void solve_faces(FaceBatch<Dim, W>& b, const Particles& p, const Kernel<Dim>& K,
+                                  const PhysicsConfig& cfg) {
   for (int l = b.n; l < W; ++l) {  // a partial batch: the spare lanes repeat the first face
     b.i[l] = b.i[0], b.j[l] = b.j[0], b.r2[l] = b.r2[0];
     for (int d = 0; d < 3; ++d) b.dx[d][l] = b.dx[d][0];

@@ -304,7 +304,7 @@ struct Passes {
     walk(batch);
     if (b.n) flush_faces(b);
   }
-  void flush_faces(FaceBatch<Dim>& b) {
+  [[gnu::flatten]] void flush_faces(FaceBatch<Dim>& b) {
     solve_faces(b, p, K, cfg);
     for (int l = 0; l < b.n; ++l) {
       if (b.status[l] == Lane::no_face) continue;
