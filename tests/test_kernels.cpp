@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <random>
+
 #include "harness.hpp"
 
 using namespace vpmhd;
@@ -76,6 +78,87 @@ TEST_CASE("h iteration reaches N_NGB on a disordered set", "[unit][kernels]") {
   check_h_iteration<1>(64);
   check_h_iteration<2>(24);
   check_h_iteration<3>(12);
+}
+
+// The pair driver's branch-free cut-offs (PairDriver::visit_row): with a random half of the
+// particles flagged, every pair within max(h_i, h_j) with a flagged side is visited exactly
+// once, with its flags and separation, and each row's partners in increasing order. Leaves of up
+// to 8 particles take the compacted rows; with a split size of 400 most leaves hold more than
+// PairDriver::kRow and take the plain loop.
+template <int Dim>
+static void check_pair_driver(int n, int split_size) {
+  auto parts = test::disordered_set<Dim>(n, 0.45, 5, default_neighbours<Dim>());
+  double hmax = 0;
+  for (std::size_t i = 0; i < parts.n; ++i) hmax = std::max(hmax, parts.h[i]);
+  Box box;
+  box.dim = Dim;
+  Cells cs = build_cells(parts, box, 1.15 * hmax, 64, split_size);
+  const Particles& p = parts;
+  std::mt19937 rng(17);
+  std::vector<char> flag(p.n);
+  for (auto& f : flag) f = static_cast<char>(rng() & 1u);
+  const FlagMask upd{flag.data()};
+  const PairDriver drv{p, cs, 1.0};
+  std::vector<int> seen(p.n * p.n, 0);
+  long bad_flags = 0, bad_dx = 0, bad_order = 0, visits = 0;
+  int last_i = -1, last_j = -1;
+  auto fn = [&](int i, int j, const double* dx, double r2, bool ui, bool uj) {
+    ++visits;
+    ++seen[std::min(i, j) * p.n + std::max(i, j)];
+    if (ui != (flag[i] != 0) || uj != (flag[j] != 0)) ++bad_flags;
+    double d[3] = {0, 0, 0}, q2 = 0;
+    for (int k = 0; k < Dim; ++k) {
+      d[k] = p.x[k][j] - p.x[k][i];
+      d[k] -= std::round(d[k]);
+      q2 += dx[k] * dx[k];
+      if (std::fabs(d[k] - dx[k]) > 1e-14) ++bad_dx;
+    }
+    if (q2 != r2) ++bad_dx;
+    if (i == last_i && j <= last_j) ++bad_order;
+    last_i = i;
+    last_j = j;
+  };
+  auto self = [](int) {};
+  for (int c = 0; c < cs.n_top; ++c) {
+    last_i = -1;
+    drv.self_task<Dim>(c, upd, fn, self);
+  }
+  for (const auto& pr : cs.pairs) {
+    last_i = -1;
+    drv.pair_task<Dim>(pr, upd, fn);
+  }
+  long missing = 0, extra = 0, expected = 0;
+  for (std::size_t i = 0; i < p.n; ++i)
+    for (std::size_t j = i + 1; j < p.n; ++j) {
+      double r2 = 0;
+      for (int k = 0; k < Dim; ++k) {
+        double d = p.x[k][j] - p.x[k][i];
+        d -= std::round(d);
+        r2 += d * d;
+      }
+      const double cut = std::max(p.h[i], p.h[j]);
+      const bool want = (flag[i] || flag[j]) && r2 < cut * cut;
+      expected += want;
+      const int got = seen[i * p.n + j];
+      if (want && got != 1) ++missing;
+      if (!want && got != 0) ++extra;
+    }
+  INFO("dimension " << Dim << ", split size " << split_size << ": " << visits << " visits, " << expected
+                    << " pairs expected");
+  REQUIRE(expected > 100);
+  CHECK(visits == expected);
+  CHECK(missing == 0);
+  CHECK(extra == 0);
+  CHECK(bad_flags == 0);
+  CHECK(bad_dx == 0);
+  CHECK(bad_order == 0);
+}
+
+TEST_CASE("the pair driver visits every pair within reach once, with a flagged side", "[unit][kernels]") {
+  check_pair_driver<1>(96, 8);
+  check_pair_driver<2>(24, 8);
+  check_pair_driver<2>(24, 400);
+  check_pair_driver<3>(12, 8);
 }
 
 template <int Dim>

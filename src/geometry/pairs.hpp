@@ -50,6 +50,39 @@ struct PairDriver {
     fn(i, j, dx, r2, ui, uj);
   }
 
+  // Row i against the candidates js[0, n), n <= kRow: every distance is taken first and the
+  // pairs within reach are kept by a branch-free compaction, then visited in the order of js.
+  // The cut-off depends on how disordered the particles are: once the initial lattice is
+  // gone, half the candidates fall on either side of it at random, and a mispredicted branch
+  // per candidate cost more than the distances (docs/performance.md, "Branch-free cut-offs").
+  static constexpr int kRow = 64;
+  template <int Dim, class Mask, class Fn>
+  inline void visit_row(int i, const int* js, int n, const double* shift, const Mask& upd, Fn& fn) const {
+    double dxs[3][kRow], r2s[kRow];
+    int keep[kRow];
+    const bool ui = upd(i);
+    const double hi = p.h[i];
+    int nk = 0;
+    for (int k = 0; k < n; ++k) {
+      const int j = js[k];
+      double r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        dxs[d][k] = (p.x[d][j] - p.x[d][i]) + shift[d];
+        r2 += dxs[d][k] * dxs[d][k];
+      }
+      r2s[k] = r2;
+      const double cut = reach * std::max(hi, p.h[j]);
+      keep[nk] = k;
+      nk += static_cast<int>((ui | upd(j)) & (r2 < cut * cut));
+    }
+    for (int m = 0; m < nk; ++m) {
+      const int k = keep[m];
+      double dx[3] = {0, 0, 0};
+      for (int d = 0; d < Dim; ++d) dx[d] = dxs[d][k];
+      fn(i, js[k], dx, r2s[k], ui, upd(js[k]));
+    }
+  }
+
   // Two leaves of up to Runtime.cell_split_size particles each: most of their |A| x |B|
   // candidates are out of reach, since an interacting i lies within reach * max(h_i, hmax_B) of
   // B's box (and j of A's). The rows and columns that cannot interact are dropped first; the
@@ -60,24 +93,27 @@ struct PairDriver {
     const Cell& B = cs.cells[b];
     const double* sh = img.dx.data();
     static constexpr double none[3] = {0, 0, 0};
-    constexpr int kMax = 64;
-    if (B.count > kMax) {  // a leaf that could not be split further: the plain loop
+    if (A.count > kRow || B.count > kRow) {  // a leaf that could not be split further: the plain loop
       for (int i = A.first; i < A.first + A.count; ++i)
         for (int j = B.first; j < B.first + B.count; ++j) visit<Dim>(i, j, sh, upd, fn);
       return;
     }
-    int cols[kMax];
+    int cols[kRow];
     int nc = 0;
     for (int j = B.first; j < B.first + B.count; ++j) {
       const double R = reach * std::max(p.h[j], A.hmax);
-      if (point_box_distance2<Dim>(p, j, sh, A, none) < R * R) cols[nc++] = j;
+      cols[nc] = j;
+      nc += static_cast<int>(point_box_distance2<Dim>(p, j, sh, A, none) < R * R);
     }
     if (nc == 0) return;
+    int rows[kRow];
+    int nr = 0;
     for (int i = A.first; i < A.first + A.count; ++i) {
       const double R = reach * std::max(p.h[i], B.hmax);
-      if (point_box_distance2<Dim>(p, i, none, B, sh) >= R * R) continue;
-      for (int k = 0; k < nc; ++k) visit<Dim>(i, cols[k], sh, upd, fn);
+      rows[nr] = i;
+      nr += static_cast<int>(point_box_distance2<Dim>(p, i, none, B, sh) < R * R);
     }
+    for (int m = 0; m < nr; ++m) visit_row<Dim>(rows[m], cols, nc, sh, upd, fn);
   }
 
   // Self terms come first in each row, so that every sum is taken in the same order as a
@@ -86,9 +122,19 @@ struct PairDriver {
   void leaf_self(int a, const Mask& upd, Fn& fn, SelfFn& self) const {
     static constexpr double zero[3] = {0, 0, 0};
     const Cell& A = cs.cells[a];
-    for (int i = A.first; i < A.first + A.count; ++i) {
+    if (A.count > kRow) {
+      for (int i = A.first; i < A.first + A.count; ++i) {
+        if (upd(i)) self(i);
+        for (int j = i + 1; j < A.first + A.count; ++j) visit<Dim>(i, j, zero, upd, fn);
+      }
+      return;
+    }
+    int js[kRow];
+    for (int k = 0; k < A.count; ++k) js[k] = A.first + k;
+    for (int k = 0; k < A.count; ++k) {
+      const int i = A.first + k;
       if (upd(i)) self(i);
-      for (int j = i + 1; j < A.first + A.count; ++j) visit<Dim>(i, j, zero, upd, fn);
+      visit_row<Dim>(i, js + k + 1, A.count - k - 1, zero, upd, fn);
     }
   }
 

@@ -121,17 +121,28 @@ struct Passes {
       for (int o = 0; o < C.n_children; ++o) density_point_walk(i, H, C.child_first + o, sh, sum, comp, add);
       return;
     }
-    for (int j = C.first; j < C.first + C.count; ++j) {
-      double r2 = 0;
-      for (int d = 0; d < Dim; ++d) {
-        const double dx = (p.x[d][j] - p.x[d][i]) + sh[d];
-        r2 += dx * dx;
+    // The distances first, the kernel on those within H after a branch-free compaction, in
+    // the leaf's order (as PairDriver::visit_row does).
+    constexpr int kChunk = PairDriver::kRow;
+    double r2s[kChunk];
+    for (int j0 = C.first; j0 < C.first + C.count; j0 += kChunk) {
+      const int n = std::min(kChunk, C.first + C.count - j0);
+      int nk = 0;
+      for (int k = 0; k < n; ++k) {
+        double r2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+          const double dx = (p.x[d][j0 + k] - p.x[d][i]) + sh[d];
+          r2 += dx * dx;
+        }
+        r2s[nk] = r2;
+        nk += static_cast<int>(r2 < H * H);
       }
-      if (r2 >= H * H) continue;
-      double w, dwr, dwh;
-      K.eval(std::sqrt(r2), H, w, dwr, dwh);
-      add(sum[0], comp, 0, w);
-      add(sum[1], comp, 1, dwh);
+      for (int m = 0; m < nk; ++m) {
+        double w, dwr, dwh;
+        K.eval(std::sqrt(r2s[m]), H, w, dwr, dwh);
+        add(sum[0], comp, 0, w);
+        add(sum[1], comp, 1, dwh);
+      }
     }
   }
 

@@ -55,7 +55,7 @@ struct Kernel {
   }
 
   // w(q) and dw/dq on q in [0,1]; zero outside.
-  inline void shape(double q, double& w, double& dw) const {
+  [[gnu::always_inline]] inline void shape(double q, double& w, double& dw) const {
     if (q >= 1.0) {
       w = 0;
       dw = 0;
