@@ -52,9 +52,9 @@ struct PairDriver {
 
   // Row i against the candidates js[0, n), n <= kRow: every distance is taken first and the
   // pairs within reach are kept by a branch-free compaction, then visited in the order of js.
-  // The cut-off depends on how disordered the particles are: once the initial lattice is
-  // gone, half the candidates fall on either side of it at random, and a mispredicted branch
-  // per candidate cost more than the distances (docs/performance.md, "Branch-free cut-offs").
+  // Once the initial lattice is gone, whether a candidate is within reach is a coin toss, and
+  // a mispredicted branch per candidate cost more than the distances (docs/performance.md,
+  // "Branch-free cut-offs").
   static constexpr int kRow = 64;
   template <int Dim, class Mask, class Fn>
   inline void visit_row(int i, const int* js, int n, const double* shift, const Mask& upd, Fn& fn) const {

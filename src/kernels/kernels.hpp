@@ -54,7 +54,8 @@ struct Kernel {
     }
   }
 
-  // w(q) and dw/dq on q in [0,1]; zero outside.
+  // w(q) and dw/dq on q in [0,1]; zero outside. Forced inline: GCC otherwise calls it from the
+  // pair loops, and W and eval are called per pair side.
   [[gnu::always_inline]] inline void shape(double q, double& w, double& dw) const {
     if (q >= 1.0) {
       w = 0;
