@@ -47,6 +47,17 @@ Particles disordered_set(int n, double jitter, unsigned seed, double n_ngb) {
   return p;
 }
 
+// Minimum-image displacement x_j - x_i in the periodic unit box.
+template <int Dim>
+std::array<double, 3> min_image(const Particles& p, std::size_t i, std::size_t j) {
+  std::array<double, 3> d{0, 0, 0};
+  for (int k = 0; k < Dim; ++k) {
+    d[k] = p.x[k][j] - p.x[k][i];
+    d[k] -= std::round(d[k]);
+  }
+  return d;
+}
+
 // Runs the density pass and the ghost's h iteration over all cells, serially.
 template <int Dim>
 struct MeshlessSetup {
@@ -89,15 +100,7 @@ struct MeshlessSetup {
     }
     for (int c = 0; c < cells.n_top; ++c) refresh_cell_bounds(cells, c, p, Dim);
   }
-  // Minimum-image displacement x_j - x_i in the unit box.
-  std::array<double, 3> disp(std::size_t i, std::size_t j) const {
-    std::array<double, 3> d{0, 0, 0};
-    for (int k = 0; k < Dim; ++k) {
-      d[k] = p.x[k][j] - p.x[k][i];
-      d[k] -= std::round(d[k]);
-    }
-    return d;
-  }
+  std::array<double, 3> disp(std::size_t i, std::size_t j) const { return min_image<Dim>(p, i, j); }
 };
 
 // Writes a YAML parameter file into a fresh temporary directory and loads it like the CLI does.

@@ -114,15 +114,12 @@ Tally check_batches(KernelType kt, bool dedner, unsigned seed) {
   };
   for (std::size_t i = 0; i < p.n; ++i)
     for (std::size_t j = i + 1; j < p.n; ++j) {
-      double dx[3] = {0, 0, 0}, r2 = 0;
-      for (int d = 0; d < Dim; ++d) {
-        dx[d] = p.x[d][j] - p.x[d][i];
-        dx[d] -= std::round(dx[d]);  // the periodic unit box's nearest image
-        r2 += dx[d] * dx[d];
-      }
+      const auto dx = test::min_image<Dim>(p, i, j);
+      double r2 = 0;
+      for (int d = 0; d < Dim; ++d) r2 += dx[d] * dx[d];
       const double cut = std::max(p.h[i], p.h[j]);
       if (r2 >= cut * cut) continue;
-      b.add(static_cast<int>(i), static_cast<int>(j), dx, r2, true, true);
+      b.add(static_cast<int>(i), static_cast<int>(j), dx.data(), r2, true, true);
       if (b.full()) check();
     }
   if (b.n) check();

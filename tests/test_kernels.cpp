@@ -106,10 +106,9 @@ static void check_pair_driver(int n, int split_size) {
     ++visits;
     ++seen[std::min(i, j) * p.n + std::max(i, j)];
     if (ui != (flag[i] != 0) || uj != (flag[j] != 0)) ++bad_flags;
-    double d[3] = {0, 0, 0}, q2 = 0;
+    const auto d = test::min_image<Dim>(p, i, j);
+    double q2 = 0;
     for (int k = 0; k < Dim; ++k) {
-      d[k] = p.x[k][j] - p.x[k][i];
-      d[k] -= std::round(d[k]);
       q2 += dx[k] * dx[k];
       if (std::fabs(d[k] - dx[k]) > 1e-14) ++bad_dx;
     }
@@ -130,12 +129,9 @@ static void check_pair_driver(int n, int split_size) {
   long missing = 0, extra = 0, expected = 0;
   for (std::size_t i = 0; i < p.n; ++i)
     for (std::size_t j = i + 1; j < p.n; ++j) {
+      const auto d = test::min_image<Dim>(p, i, j);
       double r2 = 0;
-      for (int k = 0; k < Dim; ++k) {
-        double d = p.x[k][j] - p.x[k][i];
-        d -= std::round(d);
-        r2 += d * d;
-      }
+      for (int k = 0; k < Dim; ++k) r2 += d[k] * d[k];
       const double cut = std::max(p.h[i], p.h[j]);
       const bool want = (flag[i] || flag[j]) && r2 < cut * cut;
       expected += want;
