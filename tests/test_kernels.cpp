@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <array>
+#include <cstring>
 #include <random>
 
 #include "harness.hpp"
@@ -80,6 +82,23 @@ TEST_CASE("h iteration reaches N_NGB on a disordered set", "[unit][kernels]") {
   check_h_iteration<3>(12);
 }
 
+// Periodic cells over a test set (which they reorder), split down to split_size particles a leaf.
+template <int Dim>
+static Cells driver_cells(Particles& parts, int split_size) {
+  double hmax = 0;
+  for (std::size_t i = 0; i < parts.n; ++i) hmax = std::max(hmax, parts.h[i]);
+  Box box;
+  box.dim = Dim;
+  return build_cells(parts, box, 1.15 * hmax, 64, split_size);
+}
+// A flag on all but one particle in `every` (every = 2: a random half), drawn from seed.
+static std::vector<char> random_flags(std::size_t n, unsigned seed, unsigned every) {
+  std::mt19937 rng(seed);
+  std::vector<char> flag(n);
+  for (auto& f : flag) f = static_cast<char>(rng() % every != 0);
+  return flag;
+}
+
 // The pair driver's branch-free cut-offs (PairDriver::visit_row): with a random half of the
 // particles flagged, every pair within max(h_i, h_j) with a flagged side is visited exactly
 // once, with its flags and separation, and each row's partners in increasing order. Leaves of up
@@ -88,15 +107,9 @@ TEST_CASE("h iteration reaches N_NGB on a disordered set", "[unit][kernels]") {
 template <int Dim>
 static void check_pair_driver(int n, int split_size) {
   auto parts = test::disordered_set<Dim>(n, 0.45, 5, default_neighbours<Dim>());
-  double hmax = 0;
-  for (std::size_t i = 0; i < parts.n; ++i) hmax = std::max(hmax, parts.h[i]);
-  Box box;
-  box.dim = Dim;
-  Cells cs = build_cells(parts, box, 1.15 * hmax, 64, split_size);
+  const Cells cs = driver_cells<Dim>(parts, split_size);
   const Particles& p = parts;
-  std::mt19937 rng(17);
-  std::vector<char> flag(p.n);
-  for (auto& f : flag) f = static_cast<char>(rng() & 1u);
+  const std::vector<char> flag = random_flags(p.n, 17, 2);
   const FlagMask upd{flag.data()};
   const PairDriver drv{p, cs, 1.0};
   std::vector<int> seen(p.n * p.n, 0);
@@ -155,6 +168,67 @@ TEST_CASE("the pair driver visits every pair within reach once, with a flagged s
   check_pair_driver<2>(24, 8);
   check_pair_driver<2>(24, 400);
   check_pair_driver<3>(12, 8);
+}
+
+// A pass that takes whole rows (PairRow) sees the pairs of the pair-by-pair visit, in the same
+// order, with the same flags and the same separation bits.
+template <int Dim>
+static void check_pair_rows(int n, int split_size) {
+  auto parts = test::disordered_set<Dim>(n, 0.45, 7, default_neighbours<Dim>());
+  const Cells cs = driver_cells<Dim>(parts, split_size);
+  const std::vector<char> flag = random_flags(parts.n, 23, 3);
+  const FlagMask upd{flag.data()};
+  const PairDriver drv{parts, cs, 1.0};
+  using Visit = std::array<double, 7>;  // i, j, dx (3), r2, flags
+  auto record = [](std::vector<Visit>& out, int i, int j, const double* dx, double r2, bool ui, bool uj) {
+    out.push_back({double(i), double(j), dx[0], Dim > 1 ? dx[1] : 0.0, Dim > 2 ? dx[2] : 0.0, r2, ui + 2.0 * uj});
+  };
+  struct ByPair {
+    std::vector<Visit>& out;
+    decltype(record)& rec;
+    void operator()(int i, int j, const double* dx, double r2, bool ui, bool uj) const {
+      rec(out, i, j, dx, r2, ui, uj);
+    }
+  };
+  struct ByRow : ByPair {
+    long* rows;
+    void row(const PairRow& r) const {
+      ++*rows;
+      for (int m = 0; m < r.n; ++m) {
+        double dx[3] = {0, 0, 0};
+        for (int d = 0; d < Dim; ++d) dx[d] = r.dx[d][m];
+        this->rec(this->out, r.i, r.j[m], dx, r.r2[m], r.ui, r.uj[m]);
+      }
+    }
+  };
+  std::vector<Visit> a, b;
+  long rows = 0;
+  const ByPair fa{a, record};
+  const ByRow fb{{b, record}, &rows};
+  auto self = [](int) {};
+  for (int c = 0; c < cs.n_top; ++c) {
+    drv.self_task<Dim>(c, upd, fa, self);
+    drv.self_task<Dim>(c, upd, fb, self);
+  }
+  for (const auto& pr : cs.pairs) {
+    drv.pair_task<Dim>(pr, upd, fa);
+    drv.pair_task<Dim>(pr, upd, fb);
+  }
+  long differ = 0;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+    differ += std::memcmp(a[k].data(), b[k].data(), sizeof(Visit)) != 0;
+  INFO("dimension " << Dim << ", split size " << split_size << ": " << a.size() << " pairs, " << rows << " rows");
+  REQUIRE(a.size() > 100);
+  CHECK(rows > 0);
+  CHECK(b.size() == a.size());
+  CHECK(differ == 0);
+}
+
+TEST_CASE("a pass taking whole rows sees the pair-by-pair visit, bit for bit", "[unit][kernels]") {
+  check_pair_rows<1>(96, 8);
+  check_pair_rows<2>(24, 8);
+  check_pair_rows<2>(24, 400);
+  check_pair_rows<3>(12, 8);
 }
 
 template <int Dim>

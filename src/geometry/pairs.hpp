@@ -29,6 +29,21 @@ struct NoSelfTerm {
   void operator()(int) const {}
 };
 
+// The pairs of one row that are within reach, packed in the order the driver visits them:
+// particle i against j[0, n), with dx = x_j (imaged) - x_i (components 0 to Dim - 1). A pass that takes a whole row can
+// keep i's sums in registers and evaluate i's side over the row in one loop; the terms reach
+// every sum in the order of the pair-by-pair visit (i's own in the row's order, each j's once).
+struct PairRow {
+  static constexpr int kMax = 64;  // PairDriver::kRow
+  int i = 0;
+  bool ui = false;
+  int n = 0;
+  int j[kMax];
+  bool uj[kMax];
+  double r2[kMax];
+  double dx[3][kMax];
+};
+
 // Pairs within reach * max(h_i, h_j) of which at least one side may be updated:
 // fn(i, j, dx, r2, update_i, update_j), dx = x_j (imaged) - x_i.
 struct PairDriver {
@@ -54,8 +69,9 @@ struct PairDriver {
   // pairs within reach are kept by a branch-free compaction, then visited in the order of js.
   // Once the initial lattice is gone, whether a candidate is within reach is a coin toss, and
   // a mispredicted branch per candidate cost more than the distances (docs/performance.md,
-  // "Branch-free cut-offs").
-  static constexpr int kRow = 64;
+  // "Branch-free cut-offs"). A pass that takes whole rows (fn.row, see PairRow) gets the pairs
+  // kept, packed, in the same order.
+  static constexpr int kRow = PairRow::kMax;
   template <int Dim, class Mask, class Fn>
   inline void visit_row(int i, const int* js, int n, const double* shift, const Mask& upd, Fn& fn) const {
     double dxs[3][kRow], r2s[kRow];
@@ -75,11 +91,26 @@ struct PairDriver {
       keep[nk] = k;
       nk += static_cast<int>((ui | upd(j)) & (r2 < cut * cut));
     }
-    for (int m = 0; m < nk; ++m) {
-      const int k = keep[m];
-      double dx[3] = {0, 0, 0};
-      for (int d = 0; d < Dim; ++d) dx[d] = dxs[d][k];
-      fn(i, js[k], dx, r2s[k], ui, upd(js[k]));
+    if constexpr (requires(const PairRow& r) { fn.row(r); }) {
+      PairRow row;
+      row.i = i;
+      row.ui = ui;
+      row.n = nk;
+      for (int m = 0; m < nk; ++m) {
+        const int k = keep[m];
+        row.j[m] = js[k];
+        row.uj[m] = upd(js[k]);
+        row.r2[m] = r2s[k];
+        for (int d = 0; d < Dim; ++d) row.dx[d][m] = dxs[d][k];
+      }
+      if (nk > 0) fn.row(row);
+    } else {
+      for (int m = 0; m < nk; ++m) {
+        const int k = keep[m];
+        double dx[3] = {0, 0, 0};
+        for (int d = 0; d < Dim; ++d) dx[d] = dxs[d][k];
+        fn(i, js[k], dx, r2s[k], ui, upd(js[k]));
+      }
     }
   }
 

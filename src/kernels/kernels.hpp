@@ -112,8 +112,9 @@ struct Kernel {
       return hi * hi * hi;
   }
 
-  inline double W(double r, double H) const {
-    const double hi = 1.0 / H;
+  [[gnu::always_inline]] inline double W(double r, double H) const { return W_of_inverse(r, 1.0 / H); }
+  // W(r, H) from hi = 1 / H, for a loop that keeps one support.
+  [[gnu::always_inline]] inline double W_of_inverse(double r, double hi) const {
     double w, dw;
     shape(r * hi, w, dw);
     return sigma * inv_pow_of_inverse(hi) * w;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/compensated.hpp"
+#include "geometry/pairs.hpp"
 #include "hydro/dual_energy.hpp"
 #include "hydro/slopes.hpp"
 #include "mhd/direct/scheme.hpp"
@@ -155,38 +156,96 @@ struct SmoothedPotential : FieldFaces {
     });
   }
   template <int Dim, class Passes>
-  static inline void pass_pair(Passes& P, const tasks::Pass& pass, int i, int j, const double* dx, double r2,
-                               bool ui, bool uj) {
+  [[gnu::always_inline]] static inline void pass_pair(Passes& P, const tasks::Pass& pass, int i, int j,
+                                                      const double* dx, double r2, bool ui, bool uj) {
     if (pass.id == slope_pass.id) return slope_pair<Dim>(P, i, j, dx, r2, ui, uj);
-    Particles& p = P.p;
+    const SmoothingConfig s{P.cfg.vp_smoothing_length, P.cfg.vp_volume_weights,
+                            Derived::resistive && P.cfg.resistive()};
     const double r = std::sqrt(r2);
-    with_sums(p.compensated, [&](auto add) {
-      if (r < p.h[i] && ui) smooth_side(P, i, j, r, dx, 1.0, add);
-      if (r < p.h[j] && uj) smooth_side(P, j, i, r, dx, -1.0, add);
+    with_sums(P.p.compensated, [&](auto add) {
+      if (ui) smooth_side(P, s, i, j, r, dx, 1.0, add);
+      if (uj) smooth_side(P, s, j, i, r, dx, -1.0, add);
     });
   }
+  // A row of smoothing pairs (PairDriver::visit_row): i's sums stay in registers over the row
+  // and its support is inverted once. Each sum takes its terms in the pair-by-pair order.
+  template <int Dim, class Passes>
+  static void pass_row(Passes& P, const tasks::Pass& pass, const PairRow& row) {
+    const SmoothingConfig s{P.cfg.vp_smoothing_length, P.cfg.vp_volume_weights,
+                            Derived::resistive && P.cfg.resistive()};
+    if (pass.id == slope_pass.id || s.laplacian) {
+      for (int m = 0; m < row.n; ++m) {
+        double dx[3] = {0, 0, 0};
+        for (int d = 0; d < Dim; ++d) dx[d] = row.dx[d][m];
+        pass_pair<Dim>(P, pass, row.i, row.j[m], dx, row.r2[m], row.ui, row.uj[m]);
+      }
+      return;
+    }
+    Particles& p = P.p;
+    const int i = row.i;
+    double r[PairRow::kMax];
+    for (int m = 0; m < row.n; ++m) r[m] = std::sqrt(row.r2[m]);
+    with_sums(p.compensated, [&](auto add) {
+      const std::size_t a0 = static_cast<std::size_t>(i) * p.n_aux;
+      double* ai = &p.aux[a0];
+      if (row.ui) {
+        const double hs = s.length * p.h[i], hinv = 1.0 / hs;
+        double sum[4] = {ai[AUX_NUM], ai[AUX_NUM + 1], ai[AUX_NUM + 2], ai[AUX_DEN]};
+        for (int m = 0; m < row.n; ++m) {
+          const int o = row.j[m];
+          const double W = r[m] < hs ? P.K.W_of_inverse(r[m], hinv) : 0.0;
+          const double w = (s.volume_weights ? p.volume[o] : 1.0) * W;
+          const double* ao = &p.aux[static_cast<std::size_t>(o) * p.n_aux];
+          for (int d = 0; d < 3; ++d) add(sum[d], p.aux_c, a0 + AUX_NUM + d, w * ao[AUX_BD + d]);
+          add(sum[3], p.aux_c, a0 + AUX_DEN, w);
+        }
+        for (int d = 0; d < 3; ++d) ai[AUX_NUM + d] = sum[d];
+        ai[AUX_DEN] = sum[3];
+      }
+      const double wi = s.volume_weights ? p.volume[i] : 1.0;
+      const double bi[3] = {ai[AUX_BD], ai[AUX_BD + 1], ai[AUX_BD + 2]};
+      for (int m = 0; m < row.n; ++m) {
+        if (!row.uj[m]) continue;
+        const int k = row.j[m];
+        const double hs = s.length * p.h[k];
+        const double W = r[m] < hs ? P.K.W(r[m], hs) : 0.0;
+        const double w = wi * W;
+        const std::size_t ak0 = static_cast<std::size_t>(k) * p.n_aux;
+        double* ak = &p.aux[ak0];
+        for (int d = 0; d < 3; ++d) add(ak[AUX_NUM + d], p.aux_c, ak0 + AUX_NUM + d, w * bi[d]);
+        add(ak[AUX_DEN], p.aux_c, ak0 + AUX_DEN, w);
+      }
+    });
+  }
+  // The run's smoothing settings, read once per pair: the sums are doubles, and a store to one
+  // might alias the configuration's, so the compiler would read them again for every side.
+  struct SmoothingConfig {
+    double length;
+    bool volume_weights, laplacian;
+  };
   // One side of a smoothing pair: k's sums from its neighbour o. With a resistivity the
   // same kernel evaluation's W' also gives Brookshaw's (1985, Proc. Astron. Soc. Aust. 6, 207)
   // Laplacian of A_z, lap A_k = 2 sum_o V_o (A_k - A_o) W'(r, h_k) / r: exact for quadratics in
   // the continuum and summed in this one pass, where two applications of Eq. 9 would need a
   // second pass over a twice-wider stencil.
   template <class Passes, class Add>
-  static inline void smooth_side(Passes& P, int k, int o, double r, const double* dx, double sign, Add add) {
+  [[gnu::always_inline]] static inline void smooth_side(Passes& P, const SmoothingConfig& s, int k, int o, double r,
+                                                        const double* dx, double sign, Add add) {
     Particles& p = P.p;
     const std::size_t a0 = static_cast<std::size_t>(k) * p.n_aux;
     double* ak = &p.aux[a0];
     const double* ao = &p.aux[o * p.n_aux];
-    const bool lap = Derived::resistive && P.cfg.resistive();
-    // The smoothing's own support; the Laplacian keeps the kernel's.
-    const double hs = P.cfg.vp_smoothing_length * p.h[k];
+    // The smoothing's own support (within the kernel's, MHD.vp_smoothing_length <= 1); the
+    // Laplacian keeps the kernel's.
+    const double hs = s.length * p.h[k];
     const double W = r < hs ? P.K.W(r, hs) : 0.0;
-    double Wh, dW = 0, dWdH;
-    if (lap) P.K.eval(r, p.h[k], Wh, dW, dWdH);
-    const double w = (P.cfg.vp_volume_weights ? p.volume[o] : 1.0) * W;
+    const double w = (s.volume_weights ? p.volume[o] : 1.0) * W;
     for (int d = 0; d < 3; ++d) add(ak[AUX_NUM + d], p.aux_c, a0 + AUX_NUM + d, w * ao[AUX_BD + d]);
     add(ak[AUX_DEN], p.aux_c, a0 + AUX_DEN, w);
     if constexpr (Derived::resistive)
-      if (lap) {
+      if (s.laplacian && r < p.h[k]) {
+        double Wh, dW, dWdH;
+        P.K.eval(r, p.h[k], Wh, dW, dWdH);
         add(ak[AUX_LAP], p.aux_c, a0 + AUX_LAP,
             2 * p.volume[o] * (p.extra[k * p.n_extra + 2] - p.extra[o * p.n_extra + 2]) * dW / r);
         // and J_z = curl B_d for the Ohmic heat, as SPH takes a curl (x_k - x_o = -sign dx)

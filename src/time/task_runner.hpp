@@ -72,18 +72,25 @@ struct TaskRunner {
     });
   }
 
+  // A scheme pass's pairs, one by one, or a row at a time where the scheme takes rows.
+  struct SchemePairs {
+    Passes<Dim, S>& P;
+    const tasks::Pass& pass;
+    void operator()(int i, int j, const double* dx, double r2, bool ui, bool uj) const {
+      S::template pass_pair<Dim>(P, pass, i, j, dx, r2, ui, uj);
+    }
+    void row(const PairRow& r) const requires requires { S::template pass_row<Dim>(P, pass, r); }
+    { S::template pass_row<Dim>(P, pass, r); }
+  };
+
   void self(Passes<Dim, S>& P, const tasks::Pass& pass, int c) {
     switch (pass.id) {
       case tasks::pass::density.id: P.density_self(c); break;
       case tasks::pass::gradient.id: P.gradient_self(c); break;
       case tasks::pass::flux.id: P.flux_self(c); break;
       default:
-        P.pairs().template self_task<Dim>(
-            c, ActiveMask{p},
-            [&](int i, int j, const double* dx, double r2, bool ui, bool uj) {
-              S::template pass_pair<Dim>(P, pass, i, j, dx, r2, ui, uj);
-            },
-            [&](int i) { S::template pass_self<Dim>(P, pass, i); });
+        P.pairs().template self_task<Dim>(c, ActiveMask{p}, SchemePairs{P, pass},
+                                          [&](int i) { S::template pass_self<Dim>(P, pass, i); });
     }
   }
   void pair(Passes<Dim, S>& P, const tasks::Pass& pass, const CellPair& pr) {
@@ -91,11 +98,7 @@ struct TaskRunner {
       case tasks::pass::density.id: P.density_pair(pr); break;
       case tasks::pass::gradient.id: P.gradient_pair(pr); break;
       case tasks::pass::flux.id: P.flux_pair(pr); break;
-      default:
-        P.pairs().template pair_task<Dim>(pr, ActiveMask{p},
-                                          [&](int i, int j, const double* dx, double r2, bool ui, bool uj) {
-                                            S::template pass_pair<Dim>(P, pass, i, j, dx, r2, ui, uj);
-                                          });
+      default: P.pairs().template pair_task<Dim>(pr, ActiveMask{p}, SchemePairs{P, pass});
     }
   }
   void ghost(Passes<Dim, S>& P, const tasks::Pass& pass, int c) {
