@@ -2,7 +2,9 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <type_traits>
 
 namespace vpmhd {
 
@@ -43,14 +45,30 @@ void Particles::resize(std::size_t count) {
   });
 }
 
+// Each field's values are gathered into a scratch array and copied back, so every field keeps
+// its memory: fresh arrays for each field made a rebuild of the cells take 1.6 to 8 ms at 128^2,
+// most of it in page faults, and a rebuild runs on one thread (docs/performance.md, "Two
+// threads on this code"). The fields of doubles, nearly all the bytes, share one scratch array.
 void Particles::permute(const std::vector<std::uint32_t>& order) {
+  std::vector<double> scratch;
   fields([&](auto& a, const FieldInfo& f) {
+    using T = typename std::remove_reference_t<decltype(a)>::value_type;
     const std::size_t k = static_cast<std::size_t>(f.width);
     if (k == 0 || a.empty()) return;
-    auto tmp = fresh_array<std::remove_reference_t<decltype(a)>>(a.size());
+    const std::size_t moved = order.size() * k;
+    std::vector<T> own;
+    T* tmp;
+    if constexpr (std::is_same_v<T, double>) {
+      if (scratch.size() < moved) scratch.resize(moved);
+      tmp = scratch.data();
+    } else {
+      own.resize(moved);
+      tmp = own.data();
+    }
     for (std::size_t i = 0; i < order.size(); ++i)
       for (std::size_t c = 0; c < k; ++c) tmp[i * k + c] = a[order[i] * k + c];
-    a.swap(tmp);
+    std::copy(tmp, tmp + moved, a.begin());
+    std::fill(a.begin() + static_cast<std::ptrdiff_t>(moved), a.end(), T{});
   });
 }
 
