@@ -30,9 +30,10 @@ struct NoSelfTerm {
 };
 
 // The pairs of one row that are within reach, packed in the order the driver visits them:
-// particle i against j[0, n), with dx = x_j (imaged) - x_i (components 0 to Dim - 1). A pass that takes a whole row can
-// keep i's sums in registers and evaluate i's side over the row in one loop; the terms reach
-// every sum in the order of the pair-by-pair visit (i's own in the row's order, each j's once).
+// particle i against j[0, n), with dx = x_j (imaged) - x_i (components 0 to Dim - 1). A pass
+// that takes a whole row can keep i's sums in registers and evaluate i's side over the row in
+// one loop; the terms reach every sum in the order of the pair-by-pair visit (i's own in the
+// row's order, each j's once).
 struct PairRow {
   static constexpr int kMax = 64;  // PairDriver::kRow
   int i = 0;
