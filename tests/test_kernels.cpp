@@ -103,15 +103,16 @@ static std::vector<char> random_flags(std::size_t n, unsigned seed, unsigned eve
 // particles flagged, every pair within max(h_i, h_j) with a flagged side is visited exactly
 // once, with its flags and separation, and each row's partners in increasing order. Leaves of up
 // to 8 particles take the compacted rows; with a split size of 400 most leaves hold more than
-// PairDriver::kRow and take the plain loop.
+// PairDriver::kRow and take the plain loop. A reach below 1 (a pass whose support is shorter
+// than the kernel's, S::pass_reach) cuts at reach * max(h_i, h_j) instead.
 template <int Dim>
-static void check_pair_driver(int n, int split_size) {
+static void check_pair_driver(int n, int split_size, double reach = 1.0) {
   auto parts = test::disordered_set<Dim>(n, 0.45, 5, default_neighbours<Dim>());
   const Cells cs = driver_cells<Dim>(parts, split_size);
   const Particles& p = parts;
   const std::vector<char> flag = random_flags(p.n, 17, 2);
   const FlagMask upd{flag.data()};
-  const PairDriver drv{p, cs, 1.0};
+  const PairDriver drv{p, cs, reach};
   std::vector<int> seen(p.n * p.n, 0);
   long bad_flags = 0, bad_dx = 0, bad_order = 0, visits = 0;
   int last_i = -1, last_j = -1;
@@ -145,15 +146,15 @@ static void check_pair_driver(int n, int split_size) {
       const auto d = test::min_image<Dim>(p, i, j);
       double r2 = 0;
       for (int k = 0; k < Dim; ++k) r2 += d[k] * d[k];
-      const double cut = std::max(p.h[i], p.h[j]);
+      const double cut = reach * std::max(p.h[i], p.h[j]);
       const bool want = (flag[i] || flag[j]) && r2 < cut * cut;
       expected += want;
       const int got = seen[i * p.n + j];
       if (want && got != 1) ++missing;
       if (!want && got != 0) ++extra;
     }
-  INFO("dimension " << Dim << ", split size " << split_size << ": " << visits << " visits, " << expected
-                    << " pairs expected");
+  INFO("dimension " << Dim << ", split size " << split_size << ", reach " << reach << ": " << visits << " visits, "
+                    << expected << " pairs expected");
   REQUIRE(expected > 100);
   CHECK(visits == expected);
   CHECK(missing == 0);
@@ -168,6 +169,9 @@ TEST_CASE("the pair driver visits every pair within reach once, with a flagged s
   check_pair_driver<2>(24, 8);
   check_pair_driver<2>(24, 400);
   check_pair_driver<3>(12, 8);
+  check_pair_driver<2>(24, 8, 0.95);  // vp's smoothing, MHD.vp_smoothing_length's default
+  check_pair_driver<2>(24, 400, 0.6);
+  check_pair_driver<3>(12, 8, 0.6);
 }
 
 // A pass that takes whole rows (PairRow) sees the pairs of the pair-by-pair visit, in the same

@@ -13,6 +13,8 @@ struct NoPasses {
   // which hard-code FieldFaces' face hooks.
   static constexpr bool batched_faces = false;
   static std::vector<const tasks::Pass*> passes(const PhysicsConfig&) { return {}; }
+  // The reach of a pass's pair loops, over max(h_i, h_j): no pair beyond it adds to the pass.
+  static double pass_reach(const tasks::Pass&, const PhysicsConfig&) { return 1.0; }
   template <int Dim, class P>
   static void pass_self(P&, const tasks::Pass&, int) {}
   template <int Dim, class P>

@@ -68,6 +68,12 @@ struct SmoothedPotential : FieldFaces {
     if (cfg.vp_same_step_slopes) return {&smooth_pass, &slope_pass};
     return {&smooth_pass};
   }
+  // The smoothing adds nothing beyond its own support, MHD.vp_smoothing_length of the kernel's,
+  // so its pair loops need not test the candidates between the two; the Laplacian of A_z and
+  // the slopes take the kernel's.
+  static double pass_reach(const tasks::Pass& pass, const PhysicsConfig& cfg) {
+    return pass.id == smooth_pass.id && !(Derived::resistive && cfg.resistive()) ? cfg.vp_smoothing_length : 1.0;
+  }
 
   template <int Dim>
   static void load(Particles& p, const PhysicsConfig&, const InitialConditions& ic, std::size_t i, double V) {

@@ -89,8 +89,8 @@ struct TaskRunner {
       case tasks::pass::gradient.id: P.gradient_self(c); break;
       case tasks::pass::flux.id: P.flux_self(c); break;
       default:
-        P.pairs().template self_task<Dim>(c, ActiveMask{p}, SchemePairs{P, pass},
-                                          [&](int i) { S::template pass_self<Dim>(P, pass, i); });
+        PairDriver{p, cs, S::pass_reach(pass, cfg)}.template self_task<Dim>(
+            c, ActiveMask{p}, SchemePairs{P, pass}, [&](int i) { S::template pass_self<Dim>(P, pass, i); });
     }
   }
   void pair(Passes<Dim, S>& P, const tasks::Pass& pass, const CellPair& pr) {
@@ -98,7 +98,8 @@ struct TaskRunner {
       case tasks::pass::density.id: P.density_pair(pr); break;
       case tasks::pass::gradient.id: P.gradient_pair(pr); break;
       case tasks::pass::flux.id: P.flux_pair(pr); break;
-      default: P.pairs().template pair_task<Dim>(pr, ActiveMask{p}, SchemePairs{P, pass});
+      default:
+        PairDriver{p, cs, S::pass_reach(pass, cfg)}.template pair_task<Dim>(pr, ActiveMask{p}, SchemePairs{P, pass});
     }
   }
   void ghost(Passes<Dim, S>& P, const tasks::Pass& pass, int c) {
