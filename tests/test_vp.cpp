@@ -5,12 +5,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstring>
 #include <numeric>
+#include <random>
 #include <sstream>
 
 #include "app/cli.hpp"
 #include "harness.hpp"
 #include "io/snapshot.hpp"
+#include "mhd/vp/scheme.hpp"
 #include "time/simulation.hpp"
 
 using namespace vpmhd;
@@ -475,4 +478,85 @@ TEST_CASE("the resistivities are refused where they are not defined", "[unit][vp
     CHECK(app::main_with_args({"check", "--scene", "orszag_tang_2d", "--set", "MHD.scheme=vp", "--set", set}, out2,
                               err2) == 0);
   }
+}
+
+// A planar 2D flow (no v_z, B_z or shear) keeps A_x and A_y at zero, so vp sums the gradient of
+// A_z alone there (S::planar_zero_extras). Left out, the zero potentials' gradients must come out
+// as the sums of zeros would: every gradient bit for bit.
+TEST_CASE("vp in a planar flow sums only A_z's gradient and gets every gradient bit for bit", "[unit][vp]") {
+  auto parts = test::disordered_set<2>(24, 0.45, 9, default_neighbours<2>());
+  test::MeshlessSetup<2> s(std::move(parts));
+  s.density_and_h();
+  Particles& p = s.p;
+  p.n_prim = mhd::VP::n_prim;
+  p.n_extra = mhd::VP::n_extra<2>();
+  p.n_grad = p.n_prim + p.n_extra;
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  p.prim.resize(p.n * p.n_prim);
+  for (double& q : p.prim) q = u(rng);
+  p.extra.assign(p.n * p.n_extra, 0.0);
+  for (std::size_t i = 0; i < p.n; ++i) p.extra[i * p.n_extra + 2] = u(rng);  // A_z; A_x = A_y = 0
+  p.gmin.resize(p.n * p.n_prim);
+  p.gmax.resize(p.n * p.n_prim);
+  double w = 1e300;
+  for (int d = 0; d < 2; ++d) w = std::min(w, s.cells.width[d]);
+  auto gradients = [&](bool planar) {
+    s.cfg.planar = planar;
+    Passes<2, mhd::VP> P{p, s.cells, s.K, s.cfg, w, &s.capped, &s.counters};
+    std::fill(p.T.begin(), p.T.end(), 0.0);
+    p.grad.assign(p.n * p.n_grad * 3, 0.0);
+    std::fill(p.rmax.begin(), p.rmax.end(), 0.0);
+    p.gmin = p.gmax = p.prim;
+    s.all_tasks([&](int c) { P.gradient_self(c); }, [&](const CellPair& pr) { P.gradient_pair(pr); });
+    for (std::size_t i = 0; i < p.n; ++i) P.finish_gradients(static_cast<int>(i));
+    return p.grad;
+  };
+  const std::vector<double> all = gradients(false), planar = gradients(true);
+  REQUIRE(all.size() == planar.size());
+  long differ = 0, az_nonzero = 0, axy_nonzero = 0;
+  for (std::size_t k = 0; k < all.size(); ++k) differ += std::memcmp(&all[k], &planar[k], sizeof(double)) != 0;
+  for (std::size_t i = 0; i < p.n; ++i)
+    for (int d = 0; d < 2; ++d) {
+      az_nonzero += planar[(i * p.n_grad + p.n_prim + 2) * 3 + d] != 0;
+      for (int e = 0; e < 2; ++e) axy_nonzero += planar[(i * p.n_grad + p.n_prim + e) * 3 + d] != 0;
+    }
+  INFO(p.n << " particles, " << all.size() << " gradient components");
+  CHECK(differ == 0);
+  CHECK(az_nonzero == static_cast<long>(2 * p.n));
+  CHECK(axy_nonzero == 0);
+}
+
+// The decision, and the invariant it rests on: in a planar flow v_z, A_x and A_y stay exactly
+// zero step after step (HLLD's star states and Eq. 24 give them no source); a mean field out of
+// the plane, or the shearing box, is not planar. (No scene has a 2D v_z of its own.)
+TEST_CASE("a 2D flow is found planar only without v_z, B_z or shear, and stays planar", "[regression][vp]") {
+  auto ot = test::quiet_sim("orszag_tang_2d", {"MHD.scheme=vp", "Scene.resolution=32", "TimeIntegration.max_steps=30"});
+  ot->initialise();
+  CHECK(ot->planar());
+  while (ot->step()) {}
+  const auto ds = ot->export_datasets();
+  const auto& V = test::field(ds, "Velocities");
+  const auto& A = test::field(ds, "VectorPotential");
+  const auto& B = test::field(ds, "MagneticField");
+  long off_plane = 0;
+  double bxy = 0;
+  for (std::size_t i = 0; i < V.rows; ++i) {
+    off_plane += V.f[3 * i + 2] != 0 || A.f[3 * i] != 0 || A.f[3 * i + 1] != 0 || B.f[3 * i + 2] != 0;
+    bxy = std::max(bxy, std::fabs(B.f[3 * i]) + std::fabs(B.f[3 * i + 1]));
+  }
+  INFO("Orszag-Tang 32^2 after " << ot->steps_done() << " steps: max |Bx| + |By| " << bxy);
+  CHECK(off_plane == 0);
+  CHECK(bxy > 0.1);
+  auto found = [](std::vector<std::string> sets, const char* scene = "uniform") {
+    sets.push_back("Scene.resolution=8");
+    auto sim = test::quiet_sim(scene, sets);
+    sim->initialise();
+    return sim->planar();
+  };
+  CHECK(found({"MHD.scheme=vp", "Scene.dimension=2", "MHD.B0=[0.3, -0.2, 0]", "Scene.velocity=[0.7, -0.4]"}));
+  CHECK_FALSE(found({"MHD.scheme=vp", "Scene.dimension=2", "MHD.B0=[0.3, -0.2, 0.1]"}));
+  CHECK_FALSE(found({"MHD.scheme=vp"}, "mri_2d"));
+  CHECK_FALSE(found({"MHD.scheme=vp", "Scene.dimension=3"}));
+  CHECK_FALSE(found({"MHD.scheme=direct", "Scene.dimension=2"}));
 }

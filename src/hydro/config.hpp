@@ -45,6 +45,9 @@ struct PhysicsConfig {
   bool order_independent_sums = false;
   double B0[3] = {0, 0, 0};  // mean field kept apart from the periodic potential (vp/ep)
   ShearingBox shear;         // the scene's shearing box, off elsewhere
+  // A 2D flow with no out-of-plane velocity or field, found at start-up (Engine::decide_planar):
+  // it stays so, and the scheme's potentials that only carry B_z need no gradients.
+  bool planar = false;
   double box_lo[3] = {0, 0, 0};  // Box::lo, for what is written in the box's own coordinates
 };
 

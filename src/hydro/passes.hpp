@@ -188,16 +188,29 @@ struct Passes {
   }
 
   // ---------------------------------------------------------------- gradients (Eq. 9)
+  // A planar flow's zero potentials (S::planar_zero_extras) are left out of the sums, chosen
+  // once per task; their gradients stay the +0 they start at, as the sums of zeros would be.
+  static constexpr int kPlanarZero = S::template planar_zero_extras<Dim>();
   void gradient_self(int c) {
+    if (kPlanarZero > 0 && cfg.planar) return gradient_self_from<kPlanarZero>(c);
+    gradient_self_from<0>(c);
+  }
+  template <int E0>
+  void gradient_self_from(int c) {
     pairs().template self_task<Dim>(c, ActiveMask{p}, [&](int i, int j, const double* dx, double r2, bool ui, bool uj) {
-      gradient_ij(i, j, dx, r2, ui, uj);
+      gradient_ij<E0>(i, j, dx, r2, ui, uj);
     });
   }
   void gradient_pair(const CellPair& pr) {
     if (pr.image.transforms) return gradient_pair_seen(pr);
+    if (kPlanarZero > 0 && cfg.planar) return gradient_pair_from<kPlanarZero>(pr);
+    gradient_pair_from<0>(pr);
+  }
+  template <int E0>
+  void gradient_pair_from(const CellPair& pr) {
     pairs().template pair_task<Dim>(
         pr, ActiveMask{p},
-        [&](int i, int j, const double* dx, double r2, bool ui, bool uj) { gradient_ij(i, j, dx, r2, ui, uj); });
+        [&](int i, int j, const double* dx, double r2, bool ui, bool uj) { gradient_ij<E0>(i, j, dx, r2, ui, uj); });
   }
   // Across an image that transforms (the shearing box), each side sees the other's state through it.
   void gradient_pair_seen(const CellPair& pr) {
@@ -207,12 +220,14 @@ struct Passes {
                                       gradient_seen(i, j, dx, r2, ui, uj, sj.q, sj.e, si.q, si.e);
                                     });
   }
+  template <int E0 = 0>
   inline void gradient_ij(int i, int j, const double* dx, double r2, bool ai, bool aj) {
     const int np = p.n_prim, ne = p.n_extra;
-    gradient_seen(i, j, dx, r2, ai, aj, &p.prim[j * np], p.extra.data() + j * ne, &p.prim[i * np],
-                  p.extra.data() + i * ne);
+    gradient_seen<E0>(i, j, dx, r2, ai, aj, &p.prim[j * np], p.extra.data() + j * ne, &p.prim[i * np],
+                      p.extra.data() + i * ne);
   }
   // qj, ej: j's primitives and potentials as i sees them; qi, ei: i's as j sees them.
+  template <int E0 = 0>
   inline void gradient_seen(int i, int j, const double* dx, double r2, bool ai, bool aj, const double* qj,
                             const double* ej, const double* qi, const double* ei) {
     const double hi = p.h[i], hj = p.h[j];
@@ -237,17 +252,17 @@ struct Passes {
     with_sums(p.compensated, [&](auto add) {
       if (ai && r < hi) {
         const double psi = K.W(r, hi) / p.omega[i];  // psi_j(x_i)
-        accumulate_moment(i, dx, psi, qj, ej, 1.0, add);
+        accumulate_moment<E0>(i, dx, psi, qj, ej, 1.0, add);
       }
       if (aj && r < hj) {
         const double psi = K.W(r, hj) / p.omega[j];  // psi_i(x_j)
-        accumulate_moment(j, dx, psi, qi, ei, -1.0, add);
+        accumulate_moment<E0>(j, dx, psi, qi, ei, -1.0, add);
       }
     });
   }
   // E_i += dx dx psi and the raw moments sum (q_j - q_i) dx psi; the T of Eq. 9 is applied in
   // the gradient ghost, once, since it does not depend on j.
-  template <class Add>
+  template <int E0, class Add>
   inline void accumulate_moment(int i, const double* dx, double psi, const double* qj, const double* ej, double sign,
                                 Add add) {
     const std::size_t e0 = static_cast<std::size_t>(i) * 9, g0 = static_cast<std::size_t>(i) * kGrad * 3;
@@ -261,7 +276,7 @@ struct Passes {
       const double dq = (qj[f] - qi[f]) * psi * sign;
       for (int d = 0; d < Dim; ++d) add(g[3 * f + d], p.grad_c, g0 + 3 * f + d, dq * dx[d]);
     }
-    for (int f = 0; f < kExtra; ++f) {
+    for (int f = E0; f < kExtra; ++f) {
       const double dq = (ej[f] - ei[f]) * psi * sign;
       for (int d = 0; d < Dim; ++d) add(g[3 * (kPrim + f) + d], p.grad_c, g0 + 3 * (kPrim + f) + d, dq * dx[d]);
     }

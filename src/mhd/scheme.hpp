@@ -41,6 +41,7 @@ concept MhdScheme = requires(Particles& p, const Particles& cp, const PhysicsCon
   { S::template n_aux<Dim>() } -> std::convertible_to<int>;
   { S::passes(cfg) } -> std::same_as<std::vector<const tasks::Pass*>>;
   { S::pass_reach(tasks::pass::density, cfg) } -> std::same_as<double>;
+  { S::template planar_zero_extras<Dim>() } -> std::convertible_to<int>;
   // particle state: loading, the drift, the gradient ghost, the predicted field, the sources
   S::template load<Dim>(p, cfg, ic, i, x);
   S::template reset_field<Dim>(p, B, i);

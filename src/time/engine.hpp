@@ -93,6 +93,7 @@ class Engine final : public Simulation {
     for (std::size_t i = 0; i < p.n; ++i) hmax = std::max(hmax, p.h[i]);
     parallel::allreduce_max(&hmax, 1);
     rebuild(hmax);
+    decide_planar();
     run_graph(0, nullptr, false, true);
     reset_initial_energy<Dim, S>(p, cfg_, ic_, cells_, ranks_.own());
     parallel::halo_full(p, cells_, ranks_.domain());
@@ -256,6 +257,7 @@ class Engine final : public Simulation {
     for (int d = 0; d < 3; ++d) cfg_.B0[d] = st_.B0[d];
     if (cfg_.shear.on) shear_images(cells_, cfg_.shear);
     rebuild_graph();
+    decide_planar();
     eos_ = end_of_step();
     ic_ = StartupFields{};
     resume_ = std::make_unique<io::OutputCounters>(info.output);
@@ -275,6 +277,7 @@ class Engine final : public Simulation {
   long particle_updates() const override { return st_.updates; }
   double wall_seconds() const override { return std::chrono::duration<double>(clock::now() - wall_start_).count(); }
   long riemann_fallbacks() const override { return ranks_.on() ? eos_.fallbacks : st_.faces.fallbacks.load(); }
+  bool planar() const override { return cfg_.planar; }
   long riemann_retries() const override { return ranks_.on() ? eos_.retries : st_.faces.retries.load(); }
   int max_bin_gap() const override { return ranks_.on() ? eos_.bin_gap : st_.bin_gap; }
   long woken() const override { return ranks_.on() ? eos_.woken : st_.woken; }
@@ -290,6 +293,24 @@ class Engine final : public Simulation {
   }
 
  private:
+  // A 2D flow whose particles all have v_z = 0 and zero S::planar_zero_extras potentials, with
+  // no B0_z and no shearing box, stays planar: ideal MHD has no source of v_z or B_z in in-plane
+  // data, and Eq. 24's in-plane components then vanish. Decided on every rank alike, at the start
+  // and again at a restart, from the state itself.
+  void decide_planar() {
+    constexpr int k = S::template planar_zero_extras<Dim>();
+    const Particles& p = st_.p;
+    double off = (k == 0 || cfg_.shear.on || cfg_.B0[2] != 0) ? 1.0 : 0.0;
+    if (off == 0)
+      for_own_particles(cells_, ranks_.own(), [&](int i) {
+        if (p.v[2][i] != 0) off = 1;
+        for (int e = 0; e < k; ++e)
+          if (p.extra[i * p.n_extra + e] != 0) off = 1;
+      });
+    parallel::allreduce_max(&off, 1);
+    cfg_.planar = off == 0;
+  }
+
   using clock = std::chrono::steady_clock;
 
   // Where and how a run failed, and the state it failed in, written as crash_NNNNNN.hdf5 (the

@@ -59,6 +59,9 @@ class Simulation {
   virtual long riemann_retries() const = 0;    // first-order retries
   virtual int max_bin_gap() const = 0;         // largest neighbour bin difference in the last step
   virtual long woken() const = 0;              // particles woken early by the limiter so far
+  // Whether the start-up found the flow planar (2D, no v_z, B_z or shear): vp then sums the
+  // gradient of A_z alone.
+  virtual bool planar() const = 0;
   // The /PartType0 datasets of a snapshot of the current state.
   virtual std::vector<io::Dataset> export_datasets() const = 0;
   // Every executed task of the last step run with recording on, and the graph behind them.

@@ -23,6 +23,12 @@ struct VP : SmoothedPotential<VP> {
   static constexpr int n_extra() {
     return Dim == 1 ? 2 : 3;
   }
+  // In a planar 2D flow v x B and A' have no in-plane part, so A_x and A_y stay zero (Eq. 24) and
+  // only A_z, the paper's 2D potential (Eq. 22), needs its gradient.
+  template <int Dim>
+  static constexpr int planar_zero_extras() {
+    return Dim == 2 ? 2 : 0;
+  }
 
   template <int Dim>
   static void load_potentials(Particles& p, const InitialConditions& ic, std::size_t i) {
