@@ -10,6 +10,9 @@
 #include <type_traits>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "core/exact_sum.hpp"
 #include "core/particles.hpp"
 #include "geometry/cells.hpp"
@@ -210,13 +213,25 @@ inline EndOfStep StepRecord::finish(int ranks) const {
 }
 
 // The step's record: this rank's own cells (`own` empty: every cell) and counters, reduced over
-// the ranks in one collective.
+// the ranks in one collective. The cells are tallied on the threads (one after another with
+// `serial`, Runtime.serial), each over its particles in their order, and folded in cell order, so
+// the record has the bits of a serial sweep on any thread count; between the step's graphs it
+// was the largest part of the work that ran on one thread.
 template <int Dim, class S>
 EndOfStep collect_end_of_step(const Particles& p, const PhysicsConfig& cfg, const Cells& cs, const RankTally& rank,
-                              const std::vector<char>& own = {}) {
+                              const std::vector<char>& own = {}, bool serial = false) {
+  std::vector<CellTally> tallies(cs.n_top);  // a cell not tallied stays empty and adds nothing
+  auto tally = [&](int c) {
+    if (own.empty() || own[c]) tallies[c] = tally_cell<Dim, S>(p, cfg, cs.cells[c].first, cs.cells[c].count);
+  };
+  if (serial)
+    for (int c = 0; c < cs.n_top; ++c) tally(c);
+  else
+    tbb::parallel_for(tbb::blocked_range<int>(0, cs.n_top, 4), [&](const tbb::blocked_range<int>& range) {
+      for (int c = range.begin(); c < range.end(); ++c) tally(c);
+    });
   StepRecord r;
-  for (int c = 0; c < cs.n_top; ++c)
-    if (own.empty() || own[c]) r.add(tally_cell<Dim, S>(p, cfg, cs.cells[c].first, cs.cells[c].count));
+  for (const CellTally& t : tallies) r.add(t);
   r.add(rank);
   parallel::allreduce_combine(&r, sizeof r, &StepRecord::merge);
   return r.finish(parallel::world().size);
