@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <iterator>
 #include <type_traits>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include <tbb/global_control.h>
 
 #include "core/exact_sum.hpp"
 #include "core/particles.hpp"
@@ -19,6 +19,7 @@
 #include "hydro/config.hpp"
 #include "hydro/dual_energy.hpp"
 #include "parallel/comm.hpp"
+#include "tasks/owner_queues.hpp"
 #include "time/simulation.hpp"
 #include "time/timeline.hpp"
 
@@ -213,23 +214,29 @@ inline EndOfStep StepRecord::finish(int ranks) const {
 }
 
 // The step's record: this rank's own cells (`own` empty: every cell) and counters, reduced over
-// the ranks in one collective. The cells are tallied on the threads (one after another with
-// `serial`, Runtime.serial), each over its particles in their order, and folded in cell order, so
+// the ranks in one collective. The cells are tallied on the owner-queue threads, each by the
+// thread that owns it in the step's graph (`owner`; empty, as with Runtime.serial: one after
+// another on this thread), each over its particles in their order, and folded in cell order, so
 // the record has the bits of a serial sweep on any thread count; between the step's graphs it
-// was the largest part of the work that ran on one thread.
+// was the largest part of the work that ran on one thread. The owner queues, not a oneTBB loop:
+// their hand-offs are the ones ThreadSanitizer sees.
 template <int Dim, class S>
 EndOfStep collect_end_of_step(const Particles& p, const PhysicsConfig& cfg, const Cells& cs, const RankTally& rank,
-                              const std::vector<char>& own = {}, bool serial = false) {
+                              const std::vector<char>& own = {}, const std::vector<int>& owner = {}) {
   std::vector<CellTally> tallies(cs.n_top);  // a cell not tallied stays empty and adds nothing
   auto tally = [&](int c) {
     if (own.empty() || own[c]) tallies[c] = tally_cell<Dim, S>(p, cfg, cs.cells[c].first, cs.cells[c].count);
   };
-  if (serial)
+  const int threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  if (owner.size() != static_cast<std::size_t>(cs.n_top) || threads < 2) {
     for (int c = 0; c < cs.n_top; ++c) tally(c);
-  else
-    tbb::parallel_for(tbb::blocked_range<int>(0, cs.n_top, 4), [&](const tbb::blocked_range<int>& range) {
-      for (int c = range.begin(); c < range.end(); ++c) tally(c);
+  } else {
+    const tasks::OwnedGraph g = tasks::owned_graph(cs.n_top, {}, owner, std::vector<char>(cs.n_top, 0));
+    tasks::run_owned(g, threads, [&](int c, int, const std::function<void(int)>&) {
+      tally(c);
+      return true;
     });
+  }
   StepRecord r;
   for (const CellTally& t : tallies) r.add(t);
   r.add(rank);

@@ -407,8 +407,9 @@ class Engine final : public Simulation {
 
   // The step's record: this rank's own cells and counters, one reduction over the ranks.
   EndOfStep end_of_step() {
-    return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally(), ranks_.own(),
-                                       executor_ == tasks::Executor::serial);
+    if (executor_ == tasks::Executor::serial)
+      return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally(), ranks_.own());
+    return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally(), ranks_.own(), thread_domains_);
   }
 
   // A snapshot of the current state, when the run writes output. With ranks all ranks call it:
