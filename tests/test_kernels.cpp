@@ -235,6 +235,59 @@ TEST_CASE("a pass taking whole rows sees the pair-by-pair visit, bit for bit", "
   check_pair_rows<3>(12, 8);
 }
 
+// Individual time steps leave most leaves of an active top cell without an active particle:
+// marked (mark_active_leaves), such leaves are skipped, and every pass must still see the pairs of
+// the unmarked visit, in the same order, with the same separation bits. Activity is clustered as
+// a refined region's is (x < 0.3, and one particle in 50 elsewhere).
+template <int Dim>
+static void check_idle_leaves(int n, int split_size) {
+  auto parts = test::disordered_set<Dim>(n, 0.45, 13, default_neighbours<Dim>());
+  Cells cs = driver_cells<Dim>(parts, split_size);
+  Particles& p = parts;
+  p.flags.assign(p.n, 0);
+  std::mt19937 rng(29);
+  for (std::size_t i = 0; i < p.n; ++i)
+    if (p.x[0][i] < 0.3 || rng() % 50 == 0) p.flags[i] = 4;
+  const ActiveMask upd{p};
+  using Visit = std::array<double, 7>;  // i, j, dx (3), r2, flags
+  auto visit_all = [&](std::vector<Visit>& out) {
+    const PairDriver drv{p, cs, 1.0};
+    auto fn = [&](int i, int j, const double* dx, double r2, bool ui, bool uj) {
+      out.push_back({double(i), double(j), dx[0], Dim > 1 ? dx[1] : 0.0, Dim > 2 ? dx[2] : 0.0, r2, ui + 2.0 * uj});
+    };
+    auto self = [&](int i) { out.push_back({double(i), -1, 0, 0, 0, 0, 0}); };
+    for (int c = 0; c < cs.n_top; ++c) drv.self_task<Dim>(c, upd, fn, self);
+    for (const auto& pr : cs.pairs) drv.pair_task<Dim>(pr, upd, fn);
+  };
+  std::vector<Visit> a, b, none;
+  visit_all(a);
+  mark_active_leaves(cs, p);
+  long leaves = 0, idle = 0;
+  for (std::size_t c = 0; c < cs.cells.size(); ++c)
+    if (cs.cells[c].leaf()) ++leaves, idle += cs.active_leaf[c] == 0;
+  visit_all(b);
+  // Every leaf marked idle: nothing is visited, so the marks are what the driver reads.
+  std::fill(cs.active_leaf.begin(), cs.active_leaf.end(), 0);
+  visit_all(none);
+  long differ = 0;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+    differ += std::memcmp(a[k].data(), b[k].data(), sizeof(Visit)) != 0;
+  INFO("dimension " << Dim << ", split size " << split_size << ": " << a.size() << " visits, " << idle << " of "
+                    << leaves << " leaves idle");
+  REQUIRE(a.size() > 100);
+  CHECK(idle > 0);  // some leaves are skipped (over half of the small leaves, 2 of 9 large ones)
+  CHECK(b.size() == a.size());
+  CHECK(differ == 0);
+  CHECK(none.empty());
+}
+
+TEST_CASE("leaves without an active particle are skipped, and the pairs visited stay bit for bit", "[unit][kernels]") {
+  check_idle_leaves<1>(400, 8);
+  check_idle_leaves<2>(24, 8);
+  check_idle_leaves<2>(24, 400);
+  check_idle_leaves<3>(12, 8);
+}
+
 template <int Dim>
 static void check_linear_gradients(int n) {
   auto parts = test::disordered_set<Dim>(n, 0.45, 11, default_neighbours<Dim>());

@@ -480,6 +480,13 @@ TEST_CASE("the resistivities are refused where they are not defined", "[unit][vp
   }
 }
 
+// vp's per-particle layout in 2D: its primitives, three potentials and their gradients.
+static void vp_layout_2d(Particles& p) {
+  p.n_prim = mhd::VP::n_prim;
+  p.n_extra = mhd::VP::n_extra<2>();
+  p.n_grad = p.n_prim + p.n_extra;
+}
+
 // A planar 2D flow (no v_z, B_z or shear) keeps A_x and A_y at zero, so vp sums the gradient of
 // A_z alone there (S::planar_zero_extras). Left out, the zero potentials' gradients must come out
 // as the sums of zeros would: every gradient bit for bit.
@@ -488,9 +495,7 @@ TEST_CASE("vp in a planar flow sums only A_z's gradient and gets every gradient 
   test::MeshlessSetup<2> s(std::move(parts));
   s.density_and_h();
   Particles& p = s.p;
-  p.n_prim = mhd::VP::n_prim;
-  p.n_extra = mhd::VP::n_extra<2>();
-  p.n_grad = p.n_prim + p.n_extra;
+  vp_layout_2d(p);
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   p.prim.resize(p.n * p.n_prim);
@@ -525,6 +530,46 @@ TEST_CASE("vp in a planar flow sums only A_z's gradient and gets every gradient 
   CHECK(differ == 0);
   CHECK(az_nonzero == static_cast<long>(2 * p.n));
   CHECK(axy_nonzero == 0);
+}
+
+// In a planar flow the drift leaves Eq. 24's in-plane components out: with v_z = B_z = 0 and A_x,
+// A_y and their gradients zero, their increments are zeros, and A_z moves as it did.
+TEST_CASE("vp's drift in a planar flow moves A as the full drift does, bit for bit", "[unit][vp]") {
+  auto parts = test::disordered_set<2>(12, 0.45, 5, default_neighbours<2>());
+  test::MeshlessSetup<2> s(std::move(parts));
+  Particles& p = s.p;
+  vp_layout_2d(p);
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  p.prim.assign(p.n * p.n_prim, 0.0);
+  p.grad.assign(p.n * p.n_grad * 3, 0.0);
+  p.extra.assign(p.n * p.n_extra, 0.0);
+  for (std::size_t i = 0; i < p.n; ++i) {
+    p.v[0][i] = u(rng), p.v[1][i] = u(rng), p.v[2][i] = 0.0;
+    p.prim[i * p.n_prim + W_BX] = u(rng), p.prim[i * p.n_prim + W_BY] = u(rng);
+    p.extra[i * p.n_extra + 2] = u(rng);
+    for (int d = 0; d < 2; ++d) p.grad[(i * p.n_grad + p.n_prim + 2) * 3 + d] = u(rng);
+  }
+  s.cfg.B0[0] = 0.3, s.cfg.B0[1] = -0.2;
+  auto drifted = [&](bool planar) {
+    s.cfg.planar = planar;
+    std::vector<double> A = p.extra;
+    std::swap(A, p.extra);
+    for (std::size_t i = 0; i < p.n; ++i) mhd::VP::drift<2>(p, s.cfg, i, 0.01 * (1 + i % 3));
+    std::swap(A, p.extra);
+    return A;
+  };
+  const std::vector<double> full = drifted(false), planar = drifted(true);
+  long differ = 0, moved = 0, off_plane = 0;
+  for (std::size_t k = 0; k < full.size(); ++k) differ += std::memcmp(&full[k], &planar[k], sizeof(double)) != 0;
+  for (std::size_t i = 0; i < p.n; ++i) {
+    moved += planar[i * p.n_extra + 2] != p.extra[i * p.n_extra + 2];
+    off_plane += full[i * p.n_extra] != 0 || full[i * p.n_extra + 1] != 0;
+  }
+  INFO(p.n << " particles");
+  CHECK(differ == 0);
+  CHECK(moved > static_cast<long>(p.n) / 2);  // B0's potential moves A'_z against the flow
+  CHECK(off_plane == 0);
 }
 
 // The decision, and the invariant it rests on: in a planar flow v_z, A_x and A_y stay exactly

@@ -226,4 +226,15 @@ void shear_images(Cells& cells, const ShearingBox& sb) {
 
 void refresh_cell_bounds(Cells& cells, int top, const Particles& p, int dim) { refresh_recursive(cells, top, p, dim); }
 
+void mark_active_leaves(Cells& cs, const Particles& p) {
+  cs.active_leaf.assign(cs.cells.size(), 1);
+  for (std::size_t c = 0; c < cs.cells.size(); ++c) {
+    const Cell& C = cs.cells[c];
+    if (!C.leaf()) continue;
+    char any = 0;
+    for (int i = C.first; i < C.first + C.count; ++i) any |= static_cast<char>(p.active(i));
+    cs.active_leaf[c] = any;
+  }
+}
+
 }  // namespace vpmhd

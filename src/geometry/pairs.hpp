@@ -7,6 +7,7 @@
 // images are decided here and nowhere else.
 #include <algorithm>
 #include <array>
+#include <type_traits>
 
 #include "core/particles.hpp"
 #include "geometry/cells.hpp"
@@ -119,8 +120,20 @@ struct PairDriver {
   // candidates are out of reach, since an interacting i lies within reach * max(h_i, hmax_B) of
   // B's box (and j of A's). The rows and columns that cannot interact are dropped first; the
   // pairs left are visited in the order of the full double loop, so every sum is unchanged.
+  // A leaf with no particle the step's mask may update (Cells::active_leaf): a pair of two such
+  // leaves, or a self task of one, would reject every candidate, so it is not visited. With
+  // individual time steps most leaves of an active top cell are such.
+  template <class Mask>
+  bool idle(const Mask&, int c) const {
+    if constexpr (std::is_same_v<Mask, ActiveMask>)
+      return !cs.active_leaf.empty() && !cs.active_leaf[c];
+    else
+      return false;
+  }
+
   template <int Dim, class Mask, class Fn>
   void leaf_pair(int a, int b, const Image& img, const Mask& upd, Fn& fn) const {
+    if (idle(upd, a) && idle(upd, b)) return;
     const Cell& A = cs.cells[a];
     const Cell& B = cs.cells[b];
     const double* sh = img.dx.data();
@@ -153,6 +166,7 @@ struct PairDriver {
   template <int Dim, class Mask, class Fn, class SelfFn>
   void leaf_self(int a, const Mask& upd, Fn& fn, SelfFn& self) const {
     static constexpr double zero[3] = {0, 0, 0};
+    if (idle(upd, a)) return;
     const Cell& A = cs.cells[a];
     if (A.count > kRow) {
       for (int i = A.first; i < A.first + A.count; ++i) {

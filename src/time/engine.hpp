@@ -143,10 +143,18 @@ class Engine final : public Simulation {
         for (int i = C.first; i < C.first + C.count && !cell_active[c]; ++i) cell_active[c] = p.active(i);
       }
       partial = make_step_graph(cell_active);
+      mark_active_leaves(cells_, p);
     }
     const bool record = std::find(dump_steps_.begin(), dump_steps_.end(), st_.steps + 1) != dump_steps_.end();
     tasks::TaskGraph* graph = partial ? partial.get() : graph_.get();
-    run_graph(ti_now, graph, record, false);
+    {
+      // The marks hold for this graph's active flags only.
+      struct Clear {
+        std::vector<char>& v;
+        ~Clear() { v.clear(); }
+      } clear{cells_.active_leaf};
+      run_graph(ti_now, graph, record, false);
+    }
     failpoint::reach("step");
     bool output_time = false;
     {

@@ -74,7 +74,7 @@ struct VP : SmoothedPotential<VP> {
       p.extra[i * p.n_extra] += dt * (p.v[2][i] * B0[0] - p.v[0][i] * B0[2]);
       p.extra[i * p.n_extra + 1] += dt * (p.v[0][i] * B0[1] - p.v[1][i] * B0[0]);
     } else if constexpr (Dim == 2) {
-      drift_in_plane(p, cfg, i, dt);
+      if (!cfg.planar) drift_in_plane(p, cfg, i, dt);
       p.extra[i * p.n_extra + 2] += dt * (p.v[0][i] * B0[1] - p.v[1][i] * B0[0]);
       if (cfg.resistive()) p.extra[i * p.n_extra + 2] += dt * p.aux[i * p.n_aux + AUX_LAP];
     }
