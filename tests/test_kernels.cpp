@@ -236,7 +236,7 @@ TEST_CASE("a pass taking whole rows sees the pair-by-pair visit, bit for bit", "
 }
 
 // Individual time steps leave most leaves of an active top cell without an active particle:
-// marked (mark_active_leaves), such leaves are skipped, and every pass must still see the pairs of
+// marked (mark_active_cells), such leaves are skipped, and every pass must still see the pairs of
 // the unmarked visit, in the same order, with the same separation bits. Activity is clustered as
 // a refined region's is (x < 0.3, and one particle in 50 elsewhere).
 template <int Dim>
@@ -261,13 +261,18 @@ static void check_idle_leaves(int n, int split_size) {
   };
   std::vector<Visit> a, b, none;
   visit_all(a);
-  mark_active_leaves(cs, p);
-  long leaves = 0, idle = 0;
-  for (std::size_t c = 0; c < cs.cells.size(); ++c)
-    if (cs.cells[c].leaf()) ++leaves, idle += cs.active_leaf[c] == 0;
+  mark_active_cells(cs, p);
+  long leaves = 0, idle = 0, wrong = 0;
+  for (std::size_t c = 0; c < cs.cells.size(); ++c) {
+    const Cell& C = cs.cells[c];
+    if (C.leaf()) ++leaves, idle += cs.has_active[c] == 0;
+    bool any = false;  // every cell's mark, parents' and top cells' too, against its particles
+    for (int i = C.first; i < C.first + C.count; ++i) any = any || p.active(i);
+    wrong += (cs.has_active[c] != 0) != any;
+  }
   visit_all(b);
   // Every leaf marked idle: nothing is visited, so the marks are what the driver reads.
-  std::fill(cs.active_leaf.begin(), cs.active_leaf.end(), 0);
+  std::fill(cs.has_active.begin(), cs.has_active.end(), 0);
   visit_all(none);
   long differ = 0;
   for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
@@ -275,6 +280,7 @@ static void check_idle_leaves(int n, int split_size) {
   INFO("dimension " << Dim << ", split size " << split_size << ": " << a.size() << " visits, " << idle << " of "
                     << leaves << " leaves idle");
   REQUIRE(a.size() > 100);
+  CHECK(wrong == 0);
   CHECK(idle > 0);  // some leaves are skipped (over half of the small leaves, 2 of 9 large ones)
   CHECK(b.size() == a.size());
   CHECK(differ == 0);

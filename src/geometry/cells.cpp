@@ -226,14 +226,17 @@ void shear_images(Cells& cells, const ShearingBox& sb) {
 
 void refresh_cell_bounds(Cells& cells, int top, const Particles& p, int dim) { refresh_recursive(cells, top, p, dim); }
 
-void mark_active_leaves(Cells& cs, const Particles& p) {
-  cs.active_leaf.assign(cs.cells.size(), 1);
-  for (std::size_t c = 0; c < cs.cells.size(); ++c) {
+void mark_active_cells(Cells& cs, const Particles& p) {
+  cs.has_active.assign(cs.cells.size(), 0);
+  // Children follow their parent in Cells::cells, so a backward sweep sees them first.
+  for (std::size_t c = cs.cells.size(); c-- > 0;) {
     const Cell& C = cs.cells[c];
-    if (!C.leaf()) continue;
     char any = 0;
-    for (int i = C.first; i < C.first + C.count; ++i) any |= static_cast<char>(p.active(i));
-    cs.active_leaf[c] = any;
+    if (C.leaf())
+      for (int i = C.first; i < C.first + C.count; ++i) any |= static_cast<char>(p.active(i));
+    else
+      for (int o = 0; o < C.n_children; ++o) any |= cs.has_active[C.child_first + o];
+    cs.has_active[c] = any;
   }
 }
 

@@ -55,9 +55,9 @@ struct Cells {
   // For each top cell: the top cells within reach (itself included) with their shifts, used by
   // the ghost to redo the density of particles whose h has not converged.
   std::vector<std::vector<std::pair<int, Image>>> neighbours;
-  // While a step's graph runs with only some particles active: per cell, whether the leaf holds
-  // one (Engine::step marks them). The pair driver skips leaves without; empty, none is skipped.
-  std::vector<char> active_leaf;
+  // While a step's graph runs with only some particles active: per cell, whether it holds one
+  // (Engine::step marks them). The pair driver skips leaves without; empty, none is skipped.
+  std::vector<char> has_active;
 
   int top_index(const std::array<int, 3>& c) const { return (c[2] * n[1] + c[1]) * n[0] + c[0]; }
 };
@@ -88,8 +88,8 @@ void shear_images(Cells& cells, const ShearingBox& sb);
 // Recompute the bounding boxes and hmax of a top cell's tree from its particles.
 void refresh_cell_bounds(Cells& cells, int top, const Particles& p, int dim);
 
-// Cells::active_leaf from the particles' active flags (Particles::active), the ones the pair
+// Cells::has_active from the particles' active flags (Particles::active), the ones the pair
 // loops' ActiveMask reads, so that a leaf marked idle would have visited no pair.
-void mark_active_leaves(Cells& cs, const Particles& p);
+void mark_active_cells(Cells& cs, const Particles& p);
 
 }  // namespace vpmhd

@@ -67,6 +67,17 @@ struct PairDriver {
     fn(i, j, dx, r2, ui, uj);
   }
 
+  // A leaf with no particle the step's mask may update (Cells::has_active): a pair of two such
+  // leaves, or a self task of one, would reject every candidate, so it is not visited. With
+  // individual time steps most leaves of an active top cell are such.
+  template <class Mask>
+  bool idle(const Mask&, int c) const {
+    if constexpr (std::is_same_v<Mask, ActiveMask>)
+      return !cs.has_active.empty() && !cs.has_active[c];
+    else
+      return false;
+  }
+
   // Row i against the candidates js[0, n), n <= kRow: every distance is taken first and the
   // pairs within reach are kept by a branch-free compaction, then visited in the order of js.
   // Once the initial lattice is gone, whether a candidate is within reach is a coin toss, and
@@ -74,6 +85,7 @@ struct PairDriver {
   // "Branch-free cut-offs"). A pass that takes whole rows (fn.row, see PairRow) gets the pairs
   // kept, packed, in the same order.
   static constexpr int kRow = PairRow::kMax;
+
   template <int Dim, class Mask, class Fn>
   inline void visit_row(int i, const int* js, int n, const double* shift, const Mask& upd, Fn& fn) const {
     double dxs[3][kRow], r2s[kRow];
@@ -120,17 +132,6 @@ struct PairDriver {
   // candidates are out of reach, since an interacting i lies within reach * max(h_i, hmax_B) of
   // B's box (and j of A's). The rows and columns that cannot interact are dropped first; the
   // pairs left are visited in the order of the full double loop, so every sum is unchanged.
-  // A leaf with no particle the step's mask may update (Cells::active_leaf): a pair of two such
-  // leaves, or a self task of one, would reject every candidate, so it is not visited. With
-  // individual time steps most leaves of an active top cell are such.
-  template <class Mask>
-  bool idle(const Mask&, int c) const {
-    if constexpr (std::is_same_v<Mask, ActiveMask>)
-      return !cs.active_leaf.empty() && !cs.active_leaf[c];
-    else
-      return false;
-  }
-
   template <int Dim, class Mask, class Fn>
   void leaf_pair(int a, int b, const Image& img, const Mask& upd, Fn& fn) const {
     if (idle(upd, a) && idle(upd, b)) return;

@@ -137,13 +137,8 @@ class Engine final : public Simulation {
     maybe_rebuild(dt);
     std::unique_ptr<tasks::TaskGraph> partial;
     if (active < eos_.n) {
-      std::vector<char> cell_active(cells_.n_top, 0);
-      for (int c = 0; c < cells_.n_top; ++c) {
-        const Cell& C = cells_.cells[c];
-        for (int i = C.first; i < C.first + C.count && !cell_active[c]; ++i) cell_active[c] = p.active(i);
-      }
-      partial = make_step_graph(cell_active);
-      mark_active_leaves(cells_, p);
+      mark_active_cells(cells_, p);
+      partial = make_step_graph({cells_.has_active.begin(), cells_.has_active.begin() + cells_.n_top});
     }
     const bool record = std::find(dump_steps_.begin(), dump_steps_.end(), st_.steps + 1) != dump_steps_.end();
     tasks::TaskGraph* graph = partial ? partial.get() : graph_.get();
@@ -152,7 +147,7 @@ class Engine final : public Simulation {
       struct Clear {
         std::vector<char>& v;
         ~Clear() { v.clear(); }
-      } clear{cells_.active_leaf};
+      } clear{cells_.has_active};
       run_graph(ti_now, graph, record, false);
     }
     failpoint::reach("step");
