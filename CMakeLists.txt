@@ -13,6 +13,7 @@ option(VPMHD_NATIVE "Compile with -march=native" OFF)
 option(VPMHD_TSAN "Build with ThreadSanitizer" OFF)
 option(VPMHD_ASAN "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VPMHD_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(VPMHD_COUNT_PAIRS "Count the pair driver's candidates per pass (src/geometry/pair_counts.hpp)" OFF)
 
 find_package(TBB REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -34,6 +35,9 @@ if(VPMHD_ASAN)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(VPMHD_COUNT_PAIRS)
+  add_compile_definitions(VPMHD_COUNT_PAIRS)
 endif()
 if(VPMHD_TSAN)
   # Every task graph then runs on the owner queues (tasks/owner_queues.hpp), whose synchronisation

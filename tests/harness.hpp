@@ -58,6 +58,19 @@ std::array<double, 3> min_image(const Particles& p, std::size_t i, std::size_t j
   return d;
 }
 
+// The brute-force O(N^2) reference: fn(i, j, dx, r2) for every pair i < j within max(h_i, h_j).
+template <int Dim, class Fn>
+void brute_force_pairs(const Particles& p, Fn&& fn) {
+  for (std::size_t i = 0; i < p.n; ++i)
+    for (std::size_t j = i + 1; j < p.n; ++j) {
+      const auto dx = min_image<Dim>(p, i, j);
+      double r2 = 0;
+      for (int d = 0; d < Dim; ++d) r2 += dx[d] * dx[d];
+      const double cut = std::max(p.h[i], p.h[j]);
+      if (r2 < cut * cut) fn(static_cast<int>(i), static_cast<int>(j), dx, r2);
+    }
+}
+
 // Runs the density pass and the ghost's h iteration over all cells, serially.
 template <int Dim>
 struct MeshlessSetup {

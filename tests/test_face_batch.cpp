@@ -112,16 +112,10 @@ Tally check_batches(KernelType kt, bool dedner, unsigned seed) {
     }
     b.n = 0;
   };
-  for (std::size_t i = 0; i < p.n; ++i)
-    for (std::size_t j = i + 1; j < p.n; ++j) {
-      const auto dx = test::min_image<Dim>(p, i, j);
-      double r2 = 0;
-      for (int d = 0; d < Dim; ++d) r2 += dx[d] * dx[d];
-      const double cut = std::max(p.h[i], p.h[j]);
-      if (r2 >= cut * cut) continue;
-      b.add(static_cast<int>(i), static_cast<int>(j), dx.data(), r2, true, true);
-      if (b.full()) check();
-    }
+  test::brute_force_pairs<Dim>(p, [&](int i, int j, const std::array<double, 3>& dx, double r2) {
+    b.add(i, j, dx.data(), r2, true, true);
+    if (b.full()) check();
+  });
   if (b.n) check();
   return t;
 }

@@ -98,7 +98,9 @@ def main():
                       and q["hydro"] == r["hydro"])
             r["efficiency"] = (r1["wall_s"] / r["wall_s"]) / (tn / t1)
             print(f"  {r['scene']} {r['scheme']}-{r['hydro']}: {r['efficiency']:.2f}")
-    json.dump({"rows": rows, "gizmo": gizmo}, open(a.out, "w"), indent=1)
+    with open(a.out + ".tmp", "w") as f:
+        json.dump({"rows": rows, "gizmo": gizmo}, f, indent=1)
+    os.replace(a.out + ".tmp", a.out)
     print("wrote", a.out)
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@
 
 #include "core/particles.hpp"
 #include "geometry/cells.hpp"
+#include "geometry/pair_counts.hpp"
 #include "geometry/walk.hpp"
 
 namespace vpmhd {
@@ -105,6 +106,9 @@ struct PairDriver {
       keep[nk] = k;
       nk += static_cast<int>((ui | upd(j)) & (r2 < cut * cut));
     }
+    // A pass that counts (fn.candidates, as a test does) sees what the row tested and kept.
+    if constexpr (requires { fn.candidates(n, nk); }) fn.candidates(n, nk);
+    if constexpr (pair_counts::on) pair_counts::row(n, nk);
     if constexpr (requires(const PairRow& r) { fn.row(r); }) {
       PairRow row;
       row.i = i;
@@ -159,6 +163,7 @@ struct PairDriver {
       rows[nr] = i;
       nr += static_cast<int>(point_box_distance2<Dim>(p, i, none, B, sh) < R * R);
     }
+    if constexpr (pair_counts::on) pair_counts::window<Dim>(p, A, B, sh, rows, nr, cols, nc, reach);
     for (int m = 0; m < nr; ++m) visit_row<Dim>(rows[m], cols, nc, sh, upd, fn);
   }
 

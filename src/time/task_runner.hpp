@@ -23,6 +23,8 @@ struct TaskRunner {
 
   void execute(Passes<Dim, S>& P, const tasks::Task& t) {
     using tasks::Shape;
+    if constexpr (pair_counts::on)
+      pair_counts::enter(t.type.pass ? t.type.pass->id : -1, t.type.pass ? t.type.pass->name : "");
     switch (t.type.shape) {
       case Shape::drift: drift(P, t.ci); break;
       case Shape::self: self(P, *t.type.pass, t.ci); break;
