@@ -63,6 +63,9 @@ void TaskGraph::finalise() {
 
 void TaskGraph::run(const std::function<void(const Task&)>& body, Executor exec, bool record,
                     std::vector<TaskRecord>* records, const AsyncBody* async) {
+  // Grown inside the graph, the records reallocate under their mutex while the other threads
+  // wait for it: 0.15 ms of idle at the start of the first dumped step, which is not the step's.
+  if (record) records->reserve(records->size() + tasks_.size());
   if (exec == Executor::serial) {
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
       const std::int64_t t0 = record ? now_ns() : 0;
