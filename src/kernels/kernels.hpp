@@ -18,6 +18,18 @@ inline KernelType kernel_from_string(const std::string& s) {
   throw std::invalid_argument("Kernel.type=" + s + ": allowed values: cubic_spline, wendland_c2, wendland_c4");
 }
 
+// V^(1/Dim), a particle's linear size from its volume, by sqrt or cbrt: std::pow's general
+// path took 1.3 % of a cg run's samples where these take a few cycles.
+template <int Dim>
+inline double dim_root(double v) {
+  if constexpr (Dim == 1)
+    return v;
+  else if constexpr (Dim == 2)
+    return std::sqrt(v);
+  else
+    return std::cbrt(v);
+}
+
 // C_nu of Eq. 13: the volume of the unit ball. The paper writes C_1 = 1; we use 2 (as GIZMO does)
 // so that N_NGB counts neighbours inside the support in every dimension alike.
 template <int Dim>

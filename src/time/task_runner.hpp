@@ -198,7 +198,7 @@ struct TaskRunner {
     P.for_particles(c, [&](int i) {
       const double vs = p.vsig[i];
       p.ch[i] = cfg.ch_factor * vs;
-      const double L = std::pow(p.volume[i], 1.0 / Dim);
+      const double L = dim_root<Dim>(p.volume[i]);
       p.dt_want[i] = vs > 0 ? std::min(2.0 * cfg.cfl * L / vs, dt_max) : dt_max;
       // Explicit diffusion of A_z by a uniform eta is stable for dt below about L^2 / (4 eta): the
       // Courant factor's share of it, never above that.

@@ -80,7 +80,8 @@ struct CG : Direct {
       for (int b = 0; b < Dim; ++b) m2 += ai[AUX_M + 3 * a + b] * ai[AUX_M + 3 * a + b];
     const double* q = &p.prim[i * p.n_prim];
     const double bmag = std::sqrt(q[W_BX] * q[W_BX] + q[W_BY] * q[W_BY] + q[W_BZ] * q[W_BZ]);
-    const double area = std::pow(p.volume[i], (Dim - 1.0) / Dim);
+    const double size = dim_root<Dim>(p.volume[i]);
+    const double area = Dim == 1 ? 1.0 : (Dim == 2 ? size : size * size);  // V^((Dim-1)/Dim)
     if (m2 > 0 && std::fabs(D) > cfg.cg_tolerance * bmag * area) {
       constexpr double relax = 0.5;
       const double c = -relax * 2.0 * D / m2;  // dD = (1/2) <dGrad, M> = -relax D
