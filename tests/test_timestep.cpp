@@ -11,6 +11,7 @@
 #include "harness.hpp"
 #include "io/snapshot.hpp"
 #include "time/simulation.hpp"
+#include "time/timeline.hpp"
 
 using namespace vpmhd;
 
@@ -198,4 +199,34 @@ TEST_CASE("an Alfven wave across a refined region converges at the same order wi
                                 << ")");
     CHECK(std::fabs(ps - pg) < 0.1);
   }
+}
+
+TEST_CASE("a particle's bin is the largest its wish and the current tick allow", "[unit][timestep]") {
+  // The definition: lower the wished bin until its step length divides the tick (the steps of
+  // bin b start on multiples of 2^b), checked against Timeline::bin_for over wishes spread over
+  // all bins and ticks with every number of trailing zeros, and the bin a wish of exactly 2^k
+  // ticks gets.
+  const Timeline tl(0.0, 1.0, {});
+  const double tick = tl.tick_size();
+  std::mt19937_64 rng(7);
+  long checked = 0, mismatches = 0;
+  for (int k = 0; k <= Timeline::max_depth; ++k) {
+    CHECK(tl.bin_for(std::ldexp(tick, k), 0) == k);
+    for (int z = 0; z <= Timeline::max_depth; ++z) {
+      // An odd multiple of 2^z inside the segment (z = max_depth: the segment's start).
+      const std::uint64_t odd_below = std::uint64_t{1}
+                                      << (Timeline::max_depth - 1 - std::min(z, Timeline::max_depth - 1));
+      const std::int64_t at =
+          z == Timeline::max_depth ? 0 : static_cast<std::int64_t>((2 * (rng() % odd_below) + 1) << z);
+      const double dt = std::ldexp(tick, k) * (1.0 + 0.999 * std::uniform_real_distribution<double>()(rng));
+      int want = std::min(Timeline::max_depth, k);
+      while (want > 0 && at % (std::int64_t{1} << want) != 0) --want;
+      mismatches += tl.bin_for(dt, at) != want;
+      ++checked;
+    }
+  }
+  INFO(checked << " wishes and ticks");
+  CHECK(mismatches == 0);
+  CHECK(tl.bin_for(0.5 * tick, 12) == 0);
+  CHECK(tl.bin_for(0.0, 0) == 0);
 }

@@ -3,6 +3,7 @@
 // is cut into 2^max_depth ticks; a particle in time bin b takes steps of 2^b ticks that start
 // on multiples of 2^b, so every output time (a segment end) is hit exactly by every particle.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -40,7 +41,10 @@ class Timeline {
       const double ratio = dt_wanted / tick_size();
       b = ratio >= 1 ? std::min(max_depth, static_cast<int>(std::floor(std::log2(ratio)))) : 0;
     }
-    while (b > 0 && (at % (std::int64_t{1} << b)) != 0) --b;
+    // The largest bin not above b whose step length divides `at`: what lowering b until 2^b
+    // divides `at` gives, without a 64-bit division per bin (they were most of this function's
+    // time, and it runs serially between steps for every active particle).
+    if (at != 0) b = std::min(b, std::countr_zero(static_cast<std::uint64_t>(at)));
     return b;
   }
 
