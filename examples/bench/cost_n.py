@@ -61,8 +61,9 @@ def main():
             out.append(r)
             print(f"{scene:16} {n:9d} {scheme:7} {r['steps']:5d} {r['us_per_update']:10.2f} {r['bytes_per_particle']:10d} "
                   f"{r['peak_rss_bytes_per_particle']:20.0f}", flush=True)
-    with open(a.out, "w") as fh:
+    with open(a.out + ".tmp", "w") as fh:
         json.dump(out, fh, indent=1)
+    os.replace(a.out + ".tmp", a.out)
     return 0
 
 

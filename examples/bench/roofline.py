@@ -313,8 +313,9 @@ def main():
             report["schemes"][scheme] = per
     shutil.rmtree(keep, ignore_errors=True)
     if args.out:
-        with open(args.out, "w") as fh:
+        with open(args.out + ".tmp", "w") as fh:
             json.dump(report, fh, indent=1)
+        os.replace(args.out + ".tmp", args.out)
     return 0
 
 
