@@ -16,6 +16,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/particles.hpp"
 #include "geometry/cells.hpp"
 
 namespace vpmhd::pair_counts {
