@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <exception>
 #include <memory>
 #include <mutex>
 #include <thread>
+
+#include <tbb/global_control.h>
 
 namespace vpmhd::tasks {
 
@@ -31,6 +34,16 @@ OwnedGraph owned_graph(int n, const std::vector<std::pair<int, int>>& edges, std
 }
 
 namespace {
+
+// A spinning core's hint (no system call: a yield is one, and costs microseconds on a virtual
+// machine).
+void cpu_pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
 
 // One run of one graph: the ready queues and the predecessor counts left.
 class Job {
@@ -128,7 +141,10 @@ class Job {
   std::function<void(int)> done_;
 };
 
-// The process's threads beyond the caller's. They wait for a job between graphs.
+// The process's threads beyond the caller's. They wait for a job between graphs: first spinning
+// for a while (kSpin), since the next job (the sweep after a graph, the next step's graph) comes
+// within tens of microseconds, and waking a sleeping thread costs about as much on a virtual
+// machine; then asleep on a condition variable.
 class Pool {
  public:
   void run(Job& job, int threads) {
@@ -137,45 +153,61 @@ class Pool {
     {
       std::lock_guard<std::mutex> lock(m_);
       job_ = &job;
-      busy_ = static_cast<int>(threads_.size());
-      ++generation_;
+      busy_.store(static_cast<int>(threads_.size()), std::memory_order_relaxed);
+      generation_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
     job.work(0);
-    std::unique_lock<std::mutex> lock(m_);
-    idle_.wait(lock, [&] { return busy_ == 0; });
+    if (!spin_until([&] { return busy_.load(std::memory_order_acquire) == 0; })) {
+      std::unique_lock<std::mutex> lock(m_);
+      idle_.wait(lock, [&] { return busy_.load(std::memory_order_acquire) == 0; });
+    }
+    std::lock_guard<std::mutex> lock(m_);
     job_ = nullptr;
   }
 
  private:
+  static constexpr std::chrono::microseconds kSpin{200};
+
+  template <class Ready>
+  static bool spin_until(Ready ready) {
+    const auto until = std::chrono::steady_clock::now() + kSpin;
+    for (int k = 0;; ++k) {
+      if (ready()) return true;
+      if ((k & 63) == 63 && std::chrono::steady_clock::now() > until) return false;
+      cpu_pause();
+    }
+  }
+
   void resize(int n) {
     {
       std::lock_guard<std::mutex> lock(m_);
       stop_ = true;
-      ++generation_;
+      generation_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
     for (auto& t : threads_) t.join();
     threads_.clear();
     stop_ = false;
     // A new thread must wait for the next job, not miss it: it starts from the current generation.
-    const std::uint64_t now = generation_;
+    const std::uint64_t now = generation_.load(std::memory_order_acquire);
     for (int t = 0; t < n; ++t) threads_.emplace_back([this, t, now] { loop(t + 1, now); });
   }
 
   void loop(int thread, std::uint64_t seen) {
     for (;;) {
       Job* job;
+      spin_until([&] { return generation_.load(std::memory_order_acquire) != seen; });
       {
         std::unique_lock<std::mutex> lock(m_);
-        wake_.wait(lock, [&] { return generation_ != seen; });
-        seen = generation_;
+        wake_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
+        seen = generation_.load(std::memory_order_acquire);
         if (stop_) return;
         job = job_;
       }
       job->work(thread);
       std::lock_guard<std::mutex> lock(m_);
-      if (--busy_ == 0) idle_.notify_one();
+      if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) idle_.notify_one();
     }
   }
 
@@ -183,8 +215,8 @@ class Pool {
   std::condition_variable wake_, idle_;
   std::vector<std::thread> threads_;
   Job* job_ = nullptr;
-  int busy_ = 0;
-  std::uint64_t generation_ = 0;
+  std::atomic<int> busy_{0};
+  std::atomic<std::uint64_t> generation_{0};
   bool stop_ = false;
 };
 
@@ -203,6 +235,19 @@ void run_owned(const OwnedGraph& g, int threads, const RunOne& run_one) {
     pool.run(job, threads);
   }
   job.rethrow();
+}
+
+void for_each_owned(int n, const std::vector<int>& owner, const std::function<void(int)>& body) {
+  const int threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  if (owner.size() != static_cast<std::size_t>(n) || threads < 2) {
+    for (int c = 0; c < n; ++c) body(c);
+    return;
+  }
+  const OwnedGraph g = owned_graph(n, {}, owner, std::vector<char>(n, 0));
+  run_owned(g, threads, [&](int c, int, const std::function<void(int)>&) {
+    body(c);
+    return true;
+  });
 }
 
 }  // namespace vpmhd::tasks

@@ -36,4 +36,11 @@ OwnedGraph owned_graph(int n, const std::vector<std::pair<int, int>>& edges, std
 using RunOne = std::function<bool(int task, int thread, const std::function<void(int)>& done)>;
 void run_owned(const OwnedGraph& g, int threads, const RunOne& run_one);
 
+// body(c) once for each c in [0, n), with no order among them, each on the thread that owns it
+// (`owner[c]`, the graphs' thread domains) on oneTBB's max_allowed_parallelism threads; one
+// after another on this thread when `owner` does not hold n entries or one thread is allowed.
+// For the per-cell sweeps between graphs (the step's record, the time bins): each body writes
+// only its own cell's particles and slots, so the result has the bits of a serial sweep.
+void for_each_owned(int n, const std::vector<int>& owner, const std::function<void(int)>& body);
+
 }  // namespace vpmhd::tasks

@@ -2,7 +2,8 @@
 // every task ran once and after all of its predecessors, the VP smoothing and the flux pass
 // really overlap (no barrier between them), results do not depend on the thread count or the
 // scheduler for any MHD scheme, and nothing is recorded when no step is dumped. The owner
-// queues on their own: dependencies, asynchronous completions and a failing task.
+// queues on their own: dependencies, asynchronous completions, a failing task, and the per-cell
+// sweeps between graphs.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -22,6 +23,8 @@
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include <tbb/global_control.h>
 
 #include "harness.hpp"
 #include "tasks/graph.hpp"
@@ -385,5 +388,40 @@ TEST_CASE("owner queues wait for asynchronous tasks completed on another thread 
       return true;
     });
     CHECK(ran.load() == n);  // and the pool is usable again
+  }
+}
+
+TEST_CASE("per-cell sweeps run each cell once, back to back or after the pool has gone to sleep", "[unit][tasks]") {
+  const int n = 64;
+  std::vector<int> owner(n);
+  for (int c = 0; c < n; ++c) owner[c] = c < n / 2 ? 0 : 1;
+  std::vector<std::atomic<int>> runs(n);
+  auto sweeps = [&](int count, std::chrono::microseconds pause_between) {
+    long wrong = 0;
+    for (int s = 0; s < count; ++s) {
+      for (auto& r : runs) r.store(0);
+      tasks::for_each_owned(n, owner, [&](int c) { runs[c].fetch_add(1); });
+      for (auto& r : runs) wrong += r.load() != 1;
+      std::this_thread::sleep_for(pause_between);
+    }
+    return wrong;
+  };
+  SECTION("on two threads") {
+    tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    CHECK(sweeps(200, std::chrono::microseconds(0)) == 0);    // the waiting threads still spin
+    CHECK(sweeps(20, std::chrono::microseconds(2000)) == 0);  // they have gone to sleep
+  }
+  SECTION("without domains: one after another, in order, on the calling thread") {
+    tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    std::vector<int> order;
+    const auto caller = std::this_thread::get_id();
+    bool elsewhere = false;
+    tasks::for_each_owned(n, {}, [&](int c) {
+      order.push_back(c);
+      elsewhere = elsewhere || std::this_thread::get_id() != caller;
+    });
+    CHECK(order.size() == static_cast<std::size_t>(n));
+    CHECK(std::is_sorted(order.begin(), order.end()));
+    CHECK_FALSE(elsewhere);
   }
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geometry/pairs.hpp"
+#include "tasks/owner_queues.hpp"
 #include "time/run_state.hpp"
 
 namespace vpmhd {
@@ -26,11 +27,21 @@ struct TimeBins {
   std::function<int(int)> min_all = [](int b) { return b; };
   std::function<bool(bool)> any_all = [](bool a) { return a; };
 
+  // The threads' domains of the step's graphs: the per-cell sweeps below run on the owner
+  // queues, each cell on its thread (none: one after another).
+  const std::vector<int>* owner = nullptr;
+
   bool owned(int c) const { return !own || (*own)[c]; }
+  const std::vector<int>& domains() const {
+    static const std::vector<int> serial;
+    return owner ? *owner : serial;
+  }
+  // f(c, first, end) for each own top cell and its particles [first, end).
   template <class F>
-  void for_own(F&& f) const {
-    static const std::vector<char> every;
-    for_own_particles(cs, own ? *own : every, f);
+  void for_own_cells(F&& f) const {
+    tasks::for_each_owned(cs.n_top, domains(), [&](int c) {
+      if (owned(c)) f(c, cs.cells[c].first, cs.cells[c].first + cs.cells[c].count);
+    });
   }
 
   // New bins for the active particles at tick ti_now; `segment_end` when ti_now is an output
@@ -39,36 +50,46 @@ struct TimeBins {
   void assign(std::int64_t ti_now, bool segment_end, bool initial) {
     Particles& p = st.p;
     const std::int64_t start = segment_end ? 0 : ti_now;
-    st.bin_gap = 0;  // largest bin difference across a face evaluated this step (the limiter's)
-    for_own([&](int i) {
-      if (p.min_ngb_bin[i] < Timeline::max_depth) st.bin_gap = std::max(st.bin_gap, p.bin[i] - p.min_ngb_bin[i]);
+    // Per cell: the largest bin difference across a face evaluated this step (the limiter's,
+    // from the bins before this assignment) and the smallest new bin.
+    std::vector<int> gap(cs.n_top, 0), low(cs.n_top, Timeline::max_depth);
+    for_own_cells([&](int c, int first, int end) {
+      for (int i = first; i < end; ++i) {
+        if (p.min_ngb_bin[i] < Timeline::max_depth) gap[c] = std::max(gap[c], p.bin[i] - p.min_ngb_bin[i]);
+        if (!p.active(i)) continue;
+        int b = st.timeline.bin_for(p.dt_want[i], start);
+        if (!global_step && !initial) b = std::min(b, p.min_ngb_bin[i] + 2);
+        p.bin[i] = std::max(b, 0);
+        low[c] = std::min(low[c], p.bin[i]);
+      }
     });
+    st.bin_gap = 0;
     int bmin = Timeline::max_depth;
-    for_own([&](int i) {
-      if (!p.active(i)) return;
-      int b = st.timeline.bin_for(p.dt_want[i], start);
-      if (!global_step && !initial) b = std::min(b, p.min_ngb_bin[i] + 2);
-      p.bin[i] = std::max(b, 0);
-      bmin = std::min(bmin, p.bin[i]);
-    });
+    for (int c = 0; c < cs.n_top; ++c) {
+      st.bin_gap = std::max(st.bin_gap, gap[c]);
+      bmin = std::min(bmin, low[c]);
+    }
     if (global_step) bmin = min_all(bmin);
     if (!global_step && !initial) {
       sync(nullptr);
       limit(ti_now);
     }
-    bool unsynchronised = false;
-    for_own([&](int i) {
-      if (global_step) p.bin[i] = bmin;
-      if (p.active(i)) {
-        p.ti_begin[i] = start;
-        p.ti_end[i] = start + (std::int64_t{1} << p.bin[i]);
-        if (segment_end) p.ti_drift[i] = 0;
-      } else if (segment_end) {
-        unsynchronised = true;
+    std::vector<char> unsynchronised(cs.n_top, 0);
+    for_own_cells([&](int c, int first, int end) {
+      for (int i = first; i < end; ++i) {
+        if (global_step) p.bin[i] = bmin;
+        if (p.active(i)) {
+          p.ti_begin[i] = start;
+          p.ti_end[i] = start + (std::int64_t{1} << p.bin[i]);
+          if (segment_end) p.ti_drift[i] = 0;
+        } else if (segment_end) {
+          unsynchronised[c] = 1;
+        }
+        p.min_ngb_bin[i] = Timeline::max_depth;
       }
-      p.min_ngb_bin[i] = Timeline::max_depth;
     });
-    if (unsynchronised) throw std::logic_error("a particle was not synchronised at an output time");
+    if (std::find(unsynchronised.begin(), unsynchronised.end(), char{1}) != unsynchronised.end())
+      throw std::logic_error("a particle was not synchronised at an output time");
     sync(nullptr);
   }
 
@@ -137,7 +158,8 @@ struct TimeBins {
       src.swap(next);
       sync(&src);
     }
-    for_own([&](int i) {
+    static const std::vector<char> every;
+    for_own_particles(cs, own ? *own : every, [&](int i) {
       if (p.ti_end[i] < end_before[i]) ++st.woken;
     });
   }

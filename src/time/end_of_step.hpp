@@ -11,8 +11,6 @@
 #include <type_traits>
 #include <vector>
 
-#include <tbb/global_control.h>
-
 #include "core/exact_sum.hpp"
 #include "core/particles.hpp"
 #include "geometry/cells.hpp"
@@ -224,19 +222,9 @@ template <int Dim, class S>
 EndOfStep collect_end_of_step(const Particles& p, const PhysicsConfig& cfg, const Cells& cs, const RankTally& rank,
                               const std::vector<char>& own = {}, const std::vector<int>& owner = {}) {
   std::vector<CellTally> tallies(cs.n_top);  // a cell not tallied stays empty and adds nothing
-  auto tally = [&](int c) {
+  tasks::for_each_owned(cs.n_top, owner, [&](int c) {
     if (own.empty() || own[c]) tallies[c] = tally_cell<Dim, S>(p, cfg, cs.cells[c].first, cs.cells[c].count);
-  };
-  const int threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-  if (owner.size() != static_cast<std::size_t>(cs.n_top) || threads < 2) {
-    for (int c = 0; c < cs.n_top; ++c) tally(c);
-  } else {
-    const tasks::OwnedGraph g = tasks::owned_graph(cs.n_top, {}, owner, std::vector<char>(cs.n_top, 0));
-    tasks::run_owned(g, threads, [&](int c, int, const std::function<void(int)>&) {
-      tally(c);
-      return true;
-    });
-  }
+  });
   StepRecord r;
   for (const CellTally& t : tallies) r.add(t);
   r.add(rank);

@@ -128,10 +128,13 @@ class Engine final : public Simulation {
     if (dt < dt_min_)
       throw std::runtime_error("time step " + std::to_string(dt) + " fell below TimeIntegration.dt_min=" +
                                std::to_string(dt_min_) + " at t=" + std::to_string(st_.timeline.time()));
-    for (std::size_t i = 0; i < p.n; ++i) {
-      const bool a = p.ti_end[i] == ti_now;
-      p.flags[i] = static_cast<std::uint8_t>((p.flags[i] & ~4u) | (a ? 4u : 0u));
-    }
+    // Every particle, the halo's too (the top cells hold them all), each cell on its owner thread.
+    tasks::for_each_owned(cells_.n_top, sweep_domains(), [&](int c) {
+      for (int i = cells_.cells[c].first; i < cells_.cells[c].first + cells_.cells[c].count; ++i) {
+        const bool a = p.ti_end[i] == ti_now;
+        p.flags[i] = static_cast<std::uint8_t>((p.flags[i] & ~4u) | (a ? 4u : 0u));
+      }
+    });
     const long active = eos_.active;
     const std::vector<long> per_bin = eos_.per_bin;
     maybe_rebuild(dt);
@@ -379,6 +382,7 @@ class Engine final : public Simulation {
 
   TimeBins<Dim> time_bins() {
     TimeBins<Dim> b{st_, cells_, global_step_};
+    b.owner = &sweep_domains();
     if (!ranks_.on()) return b;
     b.own = &ranks_.own();
     b.sync = [this](std::vector<char>* src) { parallel::halo_bins(st_.p, cells_, ranks_.domain(), src); };
@@ -410,9 +414,14 @@ class Engine final : public Simulation {
 
   // The step's record: this rank's own cells and counters, one reduction over the ranks.
   EndOfStep end_of_step() {
-    if (executor_ == tasks::Executor::serial)
-      return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally(), ranks_.own());
-    return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally(), ranks_.own(), thread_domains_);
+    return collect_end_of_step<Dim, S>(st_.p, cfg_, cells_, rank_tally(), ranks_.own(), sweep_domains());
+  }
+
+  // The per-cell sweeps between graphs run each cell on the thread that owns it in the graphs,
+  // which keeps its particles in that core's caches; with Runtime.serial, one after another.
+  const std::vector<int>& sweep_domains() const {
+    static const std::vector<int> serial;
+    return executor_ == tasks::Executor::serial ? serial : thread_domains_;
   }
 
   // A snapshot of the current state, when the run writes output. With ranks all ranks call it:
