@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <deque>
 #include <exception>
 #include <memory>
@@ -141,8 +142,10 @@ class Job {
   std::function<void(int)> done_;
 };
 
+std::atomic<std::int64_t> pool_spin_us{200};
+
 // The process's threads beyond the caller's. They wait for a job between graphs: first spinning
-// for a while (kSpin), since the next job (the sweep after a graph, the next step's graph) comes
+// for a while (set_pool_spin), since the next job (the sweep after a graph, the next step's graph) comes
 // within tens of microseconds, and waking a sleeping thread costs about as much on a virtual
 // machine; then asleep on a condition variable.
 class Pool {
@@ -167,11 +170,10 @@ class Pool {
   }
 
  private:
-  static constexpr std::chrono::microseconds kSpin{200};
-
   template <class Ready>
   static bool spin_until(Ready ready) {
-    const auto until = std::chrono::steady_clock::now() + kSpin;
+    const auto until =
+        std::chrono::steady_clock::now() + std::chrono::microseconds(pool_spin_us.load(std::memory_order_relaxed));
     for (int k = 0;; ++k) {
       if (ready()) return true;
       if ((k & 63) == 63 && std::chrono::steady_clock::now() > until) return false;
@@ -236,6 +238,8 @@ void run_owned(const OwnedGraph& g, int threads, const RunOne& run_one) {
   }
   job.rethrow();
 }
+
+void set_pool_spin(std::chrono::microseconds spin) { pool_spin_us.store(spin.count(), std::memory_order_relaxed); }
 
 void for_each_owned(int n, const std::vector<int>& owner, const std::function<void(int)>& body) {
   const int threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));

@@ -8,8 +8,9 @@
 // time it saves (docs/performance.md, "Where two threads lose").
 // Which thread runs a task never changes a result: tasks that write the same cell are chained
 // by the graph's edges, so every sum is taken in the same order.
-// The pool is the process's; its threads sleep between graphs. Its synchronisation is mutexes
+// The pool is the process's; between graphs its threads spin briefly, then sleep. Its synchronisation is mutexes
 // and atomics only, which ThreadSanitizer sees, so sanitizer builds run every graph on it.
+#include <chrono>
 #include <functional>
 #include <utility>
 #include <vector>
@@ -35,6 +36,11 @@ OwnedGraph owned_graph(int n, const std::vector<std::pair<int, int>>& edges, std
 // started finish) and is rethrown here.
 using RunOne = std::function<bool(int task, int thread, const std::function<void(int)>& done)>;
 void run_owned(const OwnedGraph& g, int threads, const RunOne& run_one);
+
+// How long the pool's threads spin for their next job before they sleep (200 µs unless set).
+// Zero while oneTBB's flow graph runs the graphs: its threads would share the cores with
+// spinning ones.
+void set_pool_spin(std::chrono::microseconds spin);
 
 // body(c) once for each c in [0, n), with no order among them, each on the thread that owns it
 // (`owner[c]`, the graphs' thread domains) on oneTBB's max_allowed_parallelism threads; one

@@ -62,6 +62,7 @@ class Engine final : public Simulation {
       executor_ = tasks::Executor::serial;
     else if (prm.get_string("Runtime.scheduler") == "flow_graph")
       executor_ = tasks::Executor::flow_graph;
+    tasks::set_pool_spin(std::chrono::microseconds(executor_ == tasks::Executor::flow_graph ? 0 : 200));
     split_size_ = static_cast<int>(prm.get_int("Runtime.cell_split_size"));
     task_size_ = static_cast<int>(prm.get_int("Runtime.task_size"));
     max_steps_ = prm.get_int("TimeIntegration.max_steps");
