@@ -100,7 +100,7 @@ struct TimeBins {
   void limit(std::int64_t ti_now) {
     Particles& p = st.p;
     std::vector<char> src(p.n, 0), next(p.n, 0);
-    const std::vector<std::int64_t> end_before = p.ti_end;
+    std::vector<std::int64_t> end_before;  // taken before the first walk (smooth flows have none)
     for (std::size_t i = 0; i < p.n; ++i) src[i] = p.active(i);
     auto lower = [&](int b, int nb) {
       if (p.bin[b] <= nb) return false;
@@ -149,6 +149,7 @@ struct TimeBins {
         any = any || walk_pair[k];
       }
       if (!any_all(any)) break;
+      if (end_before.empty()) end_before = p.ti_end;
       std::fill(next.begin(), next.end(), 0);
       const FlagMask from{src.data()};
       for (int c = 0; c < cs.n_top; ++c)
@@ -158,6 +159,7 @@ struct TimeBins {
       src.swap(next);
       sync(&src);
     }
+    if (end_before.empty()) return;
     static const std::vector<char> every;
     for_own_particles(cs, own ? *own : every, [&](int i) {
       if (p.ti_end[i] < end_before[i]) ++st.woken;

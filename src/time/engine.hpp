@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <unordered_map>
@@ -139,13 +140,12 @@ class Engine final : public Simulation {
     const long active = eos_.active;
     const std::vector<long> per_bin = eos_.per_bin;
     maybe_rebuild(dt);
-    std::unique_ptr<tasks::TaskGraph> partial;
+    tasks::TaskGraph* graph = graph_.get();
     if (active < eos_.n) {
       mark_active_cells(cells_, p);
-      partial = make_step_graph({cells_.has_active.begin(), cells_.has_active.begin() + cells_.n_top});
+      graph = partial_graph({cells_.has_active.begin(), cells_.has_active.begin() + cells_.n_top});
     }
     const bool record = std::find(dump_steps_.begin(), dump_steps_.end(), st_.steps + 1) != dump_steps_.end();
-    tasks::TaskGraph* graph = partial ? partial.get() : graph_.get();
     {
       // The marks hold for this graph's active flags only.
       struct Clear {
@@ -181,7 +181,7 @@ class Engine final : public Simulation {
       if (record && !ranks_.on()) out_->task_dump(st_.steps, graph->tasks(), graph->edges(), records_);
     }
     if (snap) snapshot_now();
-    last_graph_ = std::move(partial);
+    last_graph_ = graph == graph_.get() ? nullptr : graph;
     // A floor hides a failure of positivity; with Hydro.floor_policy=stop it ends the run.
     if (floor_stop_ && eos_.totals.floored > 0)
       throw std::runtime_error(std::to_string(eos_.totals.floored) + " particles on Hydro.u_floor at t=" +
@@ -451,6 +451,21 @@ class Engine final : public Simulation {
     return g;
   }
 
+  // The graph of a step whose active top cells are `active`, built once per pattern. The cache
+  // is dropped when it would hold more than four full graphs' tasks.
+  tasks::TaskGraph* partial_graph(const std::vector<char>& active) {
+    auto it = partial_graphs_.find(active);
+    if (it != partial_graphs_.end()) return it->second.get();
+    std::unique_ptr<tasks::TaskGraph> g = make_step_graph(active);
+    if (partial_tasks_ + g->tasks().size() > 4 * graph_->tasks().size()) {
+      last_graph_ = nullptr;
+      partial_graphs_.clear();
+      partial_tasks_ = 0;
+    }
+    partial_tasks_ += g->tasks().size();
+    return partial_graphs_.emplace(active, std::move(g)).first->second.get();
+  }
+
   // New cells: the full graph, and the threads' domains that every graph over these cells shares,
   // drawn as rank domains are (contiguous along the cells' Morton curve, equal in particles) so
   // that few cells lie on a border between two threads.
@@ -460,6 +475,9 @@ class Engine final : public Simulation {
     std::vector<double> weight(cells_.n_top);
     for (int c = 0; c < cells_.n_top; ++c) weight[c] = cells_.cells[c].count;
     thread_domains_ = parallel::partition_sfc(cells_, weight, threads);
+    last_graph_ = nullptr;
+    partial_graphs_.clear();
+    partial_tasks_ = 0;
     graph_ = make_step_graph({});
   }
 
@@ -546,7 +564,12 @@ class Engine final : public Simulation {
   StartupFields ic_;  // the initial u and B by particle id, until the first evaluation has volumes
   // Rebuilt from the state, never carried across steps: the cells, the graphs and their traces.
   Cells cells_;
-  std::unique_ptr<tasks::TaskGraph> graph_, last_graph_;
+  std::unique_ptr<tasks::TaskGraph> graph_;
+  // The step graphs of the active-cell patterns met since the cells were built: the bins repeat,
+  // and so do the patterns, while building a graph is work on one thread.
+  std::map<std::vector<char>, std::unique_ptr<tasks::TaskGraph>> partial_graphs_;
+  std::size_t partial_tasks_ = 0;                 // tasks held there
+  const tasks::TaskGraph* last_graph_ = nullptr;  // the last step's, where not graph_
   Decomposition ranks_;  // with ranks: the owners of the cells, this rank's, their measured costs
   bool writing_ = false;  // run() writes output (every rank knows, rank 0 holds the writer)
   std::vector<tasks::TaskRecord> records_;
