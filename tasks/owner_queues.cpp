@@ -145,9 +145,9 @@ class Job {
 std::atomic<std::int64_t> pool_spin_us{200};
 
 // The process's threads beyond the caller's. They wait for a job between graphs: first spinning
-// for a while (set_pool_spin), since the next job (the sweep after a graph, the next step's graph) comes
-// within tens of microseconds, and waking a sleeping thread costs about as much on a virtual
-// machine; then asleep on a condition variable.
+// for a while (set_pool_spin), since the next job (the sweep after a graph, the next step's
+// graph) comes within tens of microseconds, and waking a sleeping thread costs about as much on
+// a virtual machine; then asleep on a condition variable.
 class Pool {
  public:
   void run(Job& job, int threads) {

@@ -8,8 +8,9 @@
 // time it saves (docs/performance.md, "Where two threads lose").
 // Which thread runs a task never changes a result: tasks that write the same cell are chained
 // by the graph's edges, so every sum is taken in the same order.
-// The pool is the process's; between graphs its threads spin briefly, then sleep. Its synchronisation is mutexes
-// and atomics only, which ThreadSanitizer sees, so sanitizer builds run every graph on it.
+// The pool is the process's; between graphs its threads spin briefly, then sleep. Its
+// synchronisation is mutexes and atomics only, which ThreadSanitizer sees, so sanitizer builds
+// run every graph on it.
 #include <chrono>
 #include <functional>
 #include <utility>

@@ -36,6 +36,12 @@ struct TimeBins {
     static const std::vector<int> serial;
     return owner ? *owner : serial;
   }
+  // f(i) for each particle of the own top cells, one after another.
+  template <class F>
+  void for_own(F&& f) const {
+    static const std::vector<char> every;
+    for_own_particles(cs, own ? *own : every, f);
+  }
   // f(c, first, end) for each own top cell and its particles [first, end).
   template <class F>
   void for_own_cells(F&& f) const {
@@ -160,8 +166,7 @@ struct TimeBins {
       sync(&src);
     }
     if (end_before.empty()) return;
-    static const std::vector<char> every;
-    for_own_particles(cs, own ? *own : every, [&](int i) {
+    for_own([&](int i) {
       if (p.ti_end[i] < end_before[i]) ++st.woken;
     });
   }

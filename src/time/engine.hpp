@@ -457,13 +457,14 @@ class Engine final : public Simulation {
     auto it = partial_graphs_.find(active);
     if (it != partial_graphs_.end()) return it->second.get();
     std::unique_ptr<tasks::TaskGraph> g = make_step_graph(active);
-    if (partial_tasks_ + g->tasks().size() > 4 * graph_->tasks().size()) {
-      last_graph_ = nullptr;
-      partial_graphs_.clear();
-      partial_tasks_ = 0;
-    }
-    partial_tasks_ += g->tasks().size();
+    std::size_t held = g->tasks().size();
+    for (const auto& [key, kept] : partial_graphs_) held += kept->tasks().size();
+    if (held > 4 * graph_->tasks().size()) drop_partial_graphs();
     return partial_graphs_.emplace(active, std::move(g)).first->second.get();
+  }
+  void drop_partial_graphs() {
+    last_graph_ = nullptr;
+    partial_graphs_.clear();
   }
 
   // New cells: the full graph, and the threads' domains that every graph over these cells shares,
@@ -475,9 +476,7 @@ class Engine final : public Simulation {
     std::vector<double> weight(cells_.n_top);
     for (int c = 0; c < cells_.n_top; ++c) weight[c] = cells_.cells[c].count;
     thread_domains_ = parallel::partition_sfc(cells_, weight, threads);
-    last_graph_ = nullptr;
-    partial_graphs_.clear();
-    partial_tasks_ = 0;
+    drop_partial_graphs();
     graph_ = make_step_graph({});
   }
 
@@ -568,7 +567,6 @@ class Engine final : public Simulation {
   // The step graphs of the active-cell patterns met since the cells were built: the bins repeat,
   // and so do the patterns, while building a graph is work on one thread.
   std::map<std::vector<char>, std::unique_ptr<tasks::TaskGraph>> partial_graphs_;
-  std::size_t partial_tasks_ = 0;                 // tasks held there
   const tasks::TaskGraph* last_graph_ = nullptr;  // the last step's, where not graph_
   Decomposition ranks_;  // with ranks: the owners of the cells, this rank's, their measured costs
   bool writing_ = false;  // run() writes output (every rank knows, rank 0 holds the writer)
